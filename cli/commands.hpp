@@ -1,0 +1,13 @@
+#pragma once
+// The CLI's subcommands. Each registers itself on the app and runs from the parsed settings.
+
+#include <CLI/CLI.hpp>
+
+namespace rugosa::cli {
+
+void add_info_command(CLI::App& app);
+void add_check_command(CLI::App& app);
+void add_convert_command(CLI::App& app);
+void add_example_command(CLI::App& app);
+
+}  // namespace rugosa::cli

@@ -1,0 +1,173 @@
+// Subcommands on plain meshes: info, check, convert, example.
+
+#include "commands.hpp"
+
+#include <rugosa/examples.hpp>
+#include <rugosa/io.hpp>
+#include <rugosa/topology.hpp>
+#include <rugosa/validation.hpp>
+
+#include <fmt/format.h>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+namespace rugosa::cli {
+namespace {
+
+const char* format_name(MeshFormat f) {
+  switch (f) {
+    case MeshFormat::Off: return "off";
+    case MeshFormat::Obj: return "obj";
+    case MeshFormat::Ply: return "ply";
+    case MeshFormat::Stl: return "stl";
+  }
+  return "?";
+}
+
+double mean_edge_length(const TriangleMesh& mesh, const MeshTopology& topo) {
+  if (topo.num_edges() == 0) return 0.0;
+  double sum = 0.0;
+  for (const auto& e : topo.edges) sum += (mesh.positions[e[0]] - mesh.positions[e[1]]).norm();
+  return sum / topo.num_edges();
+}
+
+struct InfoSettings {
+  std::string mesh;
+  bool json = false;
+  bool triangulate = false;
+};
+
+void run_info(const InfoSettings& s) {
+  const MeshFile file = read_mesh(s.mesh, {.triangulate = s.triangulate});
+  const TriangleMesh& mesh = file.mesh;
+  const ValidationReport r = validate(mesh);
+  const BoundingBox box = bounding_box(mesh);
+  const double mel = r.out_of_range_indices == 0 ? mean_edge_length(mesh, build_topology(mesh)) : 0.0;
+  nlohmann::ordered_json j;
+  j["file"] = s.mesh;
+  j["format"] = format_name(file.format);
+  j["precision"] = file.precision == Precision::Float32 ? "float32" : "float64";
+  j["vertices"] = mesh.num_vertices();
+  j["faces"] = mesh.num_faces();
+  j["edges"] = r.edges;
+  j["components"] = r.components;
+  j["boundary_loops"] = r.boundary_loops;
+  j["genus"] = r.genus;
+  j["manifold"] = r.manifold();
+  if (mesh.num_vertices() > 0)
+    j["bbox"] = {{"min", {box.min.x(), box.min.y(), box.min.z()}},
+                 {"max", {box.max.x(), box.max.y(), box.max.z()}},
+                 {"diagonal", box.diagonal()}};
+  else
+    j["bbox"] = nullptr;
+  j["mean_edge_length"] = mel;
+  j["problems"] = {{"nonmanifold_edges", r.nonmanifold_edges},
+                   {"nonmanifold_vertices", r.nonmanifold_vertices},
+                   {"degenerate_faces", r.degenerate_faces},
+                   {"zero_area_faces", r.zero_area_faces},
+                   {"duplicate_faces", r.duplicate_faces},
+                   {"inconsistent_orientation_edges", r.inconsistent_orientation_edges},
+                   {"isolated_vertices", r.isolated_vertices},
+                   {"first", r.first_problem}};
+  if (file.polygons_split > 0) j["polygons_split"] = file.polygons_split;
+  if (s.json) {
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  fmt::print("{}: {} mesh, {} coordinates\n", s.mesh, format_name(file.format),
+             file.precision == Precision::Float32 ? "float32" : "float64");
+  fmt::print("  vertices        {}\n  faces           {}\n  edges           {}\n", mesh.num_vertices(),
+             mesh.num_faces(), r.edges);
+  fmt::print("  components      {}\n  boundary loops  {}\n  genus           {}\n", r.components, r.boundary_loops,
+             r.genus);
+  fmt::print("  manifold        {}\n", r.manifold() ? "yes" : "no: " + r.first_problem);
+  if (mesh.num_vertices() > 0)
+    fmt::print("  bounding box    ({:.6g}, {:.6g}, {:.6g}) to ({:.6g}, {:.6g}, {:.6g}), diagonal {:.6g}\n",
+               box.min.x(), box.min.y(), box.min.z(), box.max.x(), box.max.y(), box.max.z(), box.diagonal());
+  fmt::print("  mean edge       {:.6g}\n", mel);
+  if (r.isolated_vertices) fmt::print("  isolated vertices {}\n", r.isolated_vertices);
+  if (r.zero_area_faces) fmt::print("  zero-area faces {}\n", r.zero_area_faces);
+  if (r.inconsistent_orientation_edges)
+    fmt::print("  edges with inconsistent orientation {}\n", r.inconsistent_orientation_edges);
+}
+
+struct ConvertSettings {
+  std::string input, output;
+  bool ascii = false, single = false, triangulate = false, no_validate = false;
+};
+
+void run_convert(const ConvertSettings& s) {
+  const MeshFile file = read_mesh(s.input, {.triangulate = s.triangulate});
+  if (!s.no_validate) require_manifold(file.mesh, s.input);
+  WriteOptions w;
+  w.binary = !s.ascii;
+  w.precision = s.single ? Precision::Float32 : file.precision;
+  write_mesh(s.output, file.mesh, {}, w);
+}
+
+struct ExampleSettings {
+  std::string shape, output;
+  ExampleOptions options;
+};
+
+void run_example(const ExampleSettings& s) {
+  const Example ex = make_example(parse_example_shape(s.shape), s.options);
+  std::filesystem::path truth = s.output;
+  truth.replace_extension(".truth.seg");
+  write_mesh(s.output, ex.mesh);
+  write_labels(truth, ex.face_truth);
+  fmt::print("wrote {} ({} vertices, {} faces, {} levels) and {}\n", s.output, ex.mesh.num_vertices(),
+             ex.mesh.num_faces(), ex.levels, truth.string());
+}
+
+}  // namespace
+
+void add_info_command(CLI::App& app) {
+  auto s = std::make_shared<InfoSettings>();
+  CLI::App* cmd = app.add_subcommand("info", "Counts, bounding box, components, boundaries, genus, manifoldness");
+  cmd->add_option("mesh", s->mesh, "Mesh file (.off .obj .ply .stl)")->required();
+  cmd->add_flag("--json", s->json, "Print one JSON object on stdout");
+  cmd->add_flag("--triangulate", s->triangulate, "Fan-split convex polygons instead of rejecting them");
+  cmd->callback([s] { run_info(*s); });
+}
+
+void add_check_command(CLI::App& app) {
+  auto s = std::make_shared<InfoSettings>();
+  CLI::App* cmd = app.add_subcommand("check", "Exit 0 if the mesh is a manifold triangle mesh, else 2 with the reason");
+  cmd->add_option("mesh", s->mesh, "Mesh file")->required();
+  cmd->add_flag("--triangulate", s->triangulate, "Fan-split convex polygons instead of rejecting them");
+  cmd->callback([s] {
+    const MeshFile file = read_mesh(s->mesh, {.triangulate = s->triangulate});
+    require_manifold(file.mesh, s->mesh);
+    fmt::print("{}: ok ({} vertices, {} faces)\n", s->mesh, file.mesh.num_vertices(), file.mesh.num_faces());
+  });
+}
+
+void add_convert_command(CLI::App& app) {
+  auto s = std::make_shared<ConvertSettings>();
+  CLI::App* cmd = app.add_subcommand("convert", "Convert between OFF, OBJ, PLY and STL (format from the extension)");
+  cmd->add_option("input", s->input, "Input mesh")->required();
+  cmd->add_option("-o,--output", s->output, "Output mesh")->required();
+  cmd->add_flag("--ascii", s->ascii, "ASCII PLY or STL instead of binary");
+  cmd->add_flag("--float", s->single, "Binary PLY coordinates as float32 (default: the input's precision)");
+  cmd->add_flag("--triangulate", s->triangulate, "Fan-split convex polygons instead of rejecting them");
+  cmd->add_flag("--no-validate", s->no_validate, "Convert even a non-manifold mesh");
+  cmd->callback([s] { run_convert(*s); });
+}
+
+void add_example_command(CLI::App& app) {
+  auto s = std::make_shared<ExampleSettings>();
+  CLI::App* cmd = app.add_subcommand(
+      "example", "Write a built-in semi-regular mesh with a rough region, and its ground truth OUT.truth.seg");
+  cmd->add_option("name", s->shape, "sphere, torus or patch")->required()->check(CLI::IsMember(example_shape_names()));
+  cmd->add_option("-o,--output", s->output, "Output mesh (.ply .off .obj .stl)")->required();
+  cmd->add_option("--levels", s->options.levels, "Subdivision levels")->default_val(5)->check(CLI::Range(0, 10));
+  cmd->add_option("--seed", s->options.seed, "Noise seed")->default_val(1);
+  cmd->add_option("--roughness", s->options.roughness, "Noise amplitude in level edge lengths")
+      ->default_val(0.3)
+      ->check(CLI::NonNegativeNumber);
+  cmd->callback([s] { run_example(*s); });
+}
+
+}  // namespace rugosa::cli

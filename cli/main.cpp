@@ -1,0 +1,46 @@
+// rugosa: command-line entry. Library exceptions are caught here only.
+// Exit codes: 0 success, 2 bad input or usage (one line on stderr), 1 internal error.
+
+#include "commands.hpp"
+
+#include <rugosa/errors.hpp>
+
+#include <cstdio>
+#include <fmt/format.h>
+
+int main(int argc, char** argv) {
+  CLI::App app{"rugosa: multiresolution roughness analysis and segmentation of semi-regular triangle meshes"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "rugosa 0.1.0");
+  rugosa::cli::add_info_command(app);
+  rugosa::cli::add_check_command(app);
+  rugosa::cli::add_convert_command(app);
+  rugosa::cli::add_example_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  } catch (const rugosa::InputError& e) {
+    fmt::print(stderr, "rugosa: error: {}\n", e.what());
+    return 2;
+  } catch (const rugosa::MeshError& e) {
+    fmt::print(stderr, "rugosa: error: {}\n", e.what());
+    return 2;
+  } catch (const rugosa::InvalidArgument& e) {
+    fmt::print(stderr, "rugosa: error: {}\n", e.what());
+    return 2;
+  } catch (const rugosa::OutputError& e) {
+    fmt::print(stderr, "rugosa: error: {}\n", e.what());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "rugosa: error: out of memory\n");
+    return 1;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "rugosa: internal error: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,47 @@
+#pragma once
+/// \file examples.hpp
+/// Built-in semi-regular meshes with known ground truth: a test corpus and the default input of the CLI.
+
+#include <rugosa/mesh.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rugosa {
+
+/// The built-in shapes.
+enum class ExampleShape {
+  Sphere,  ///< unit sphere over an icosahedron (12 vertices of valence 5, 20 faces); closed, genus 0
+  Torus,   ///< ring torus (R = 1, r = 0.4) over a 8 x 4 grid with alternating diagonals (valences 4 and 8); genus 1
+  Patch,   ///< open height field over a 4 x 4 grid with alternating diagonals; one boundary loop
+};
+
+/// Parses "sphere", "torus" or "patch". \throw InvalidArgument otherwise.
+ExampleShape parse_example_shape(const std::string& name);
+/// The names of all shapes, for help texts.
+std::vector<std::string> example_shape_names();
+
+/// Options of make_example().
+struct ExampleOptions {
+  int levels = 5;           ///< rounds of 1-to-4 subdivision over the base mesh (0..10)
+  std::uint64_t seed = 1;   ///< seeds the noise: same seed, same mesh, on every platform
+  double roughness = 0.3;   ///< noise amplitude in units of the level's mean edge length (0 = smooth)
+};
+
+/// A built-in example and its ground truth.
+struct Example {
+  TriangleMesh mesh;                  ///< the semi-regular mesh (level-ordered vertices: base first)
+  TriangleMesh base;                  ///< its level-0 base mesh (the first #V0 vertices of `mesh`)
+  std::vector<std::int32_t> face_truth;    ///< #F: 1 where the face's centre lies in the rough region, else 0
+  std::vector<std::int32_t> vertex_truth;  ///< #V: 1 where the vertex lies in the rough region, else 0
+  int levels = 0;
+};
+
+/// Builds an example: `levels` rounds of 1-to-4 subdivision in which every new vertex is placed on the smooth
+/// shape and, inside a fixed rough region, displaced along the normal by uniform noise of amplitude
+/// `roughness` x the level's mean edge length. Every wavelet level therefore sees the noise.
+/// \throw InvalidArgument for levels outside 0..10 or negative roughness.
+Example make_example(ExampleShape shape, const ExampleOptions& options = {});
+
+}  // namespace rugosa

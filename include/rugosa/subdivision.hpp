@@ -1,0 +1,28 @@
+#pragma once
+/// \file subdivision.hpp
+/// One step of 1-to-4 triangle subdivision (connectivity), the refinement that semi-regular meshes are made of.
+
+#include <rugosa/mesh.hpp>
+#include <rugosa/topology.hpp>
+
+#include <vector>
+
+namespace rugosa {
+
+/// The connectivity of M^{j+1} made from M^j by splitting every edge at a new ("odd") vertex.
+/// Vertex numbering: the #V coarse ("even") vertices keep their indices; the odd vertex of coarse edge e is #V + e.
+/// Face numbering: coarse face f becomes fine faces 4f..4f+3: three corners (at triangles[f][0], [1], [2]) and then
+/// the centre face.
+struct SubdivisionStep {
+  std::vector<Triangle> triangles;  ///< 4 #F fine triangles
+  Index num_even = 0;               ///< #V of the coarse mesh
+  Index num_odd = 0;                ///< #E of the coarse mesh
+};
+
+/// Splits every triangle of `coarse` into four. \pre `topology` is build_topology(coarse).
+SubdivisionStep subdivide_1to4(const TriangleMesh& coarse, const MeshTopology& topology);
+
+/// Midpoint subdivision: M^{j+1} with odd vertices at their edge midpoints.
+TriangleMesh subdivide_midpoint(const TriangleMesh& coarse);
+
+}  // namespace rugosa

@@ -1,0 +1,191 @@
+// Built-in semi-regular examples with ground truth. Each level inserts the odd vertices on the smooth shape
+// (found through a parameter: a point of the unit sphere, or torus and patch coordinates), then, inside the
+// rough region only, moves them along the normal by seeded noise proportional to the level's edge length, so
+// that every wavelet level of the result carries detail in the rough region and little elsewhere.
+
+#include <rugosa/errors.hpp>
+#include <rugosa/examples.hpp>
+#include <rugosa/subdivision.hpp>
+#include <rugosa/topology.hpp>
+
+#include <cmath>
+#include <numbers>
+
+namespace rugosa {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// Deterministic on every platform (std:: distributions are not).
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+double noise(std::uint64_t seed, Index vertex) {  // uniform in [-1, 1)
+  const std::uint64_t h = splitmix64(splitmix64(seed) ^ (0xd1b54a32d192ed03ULL * (vertex + 1ULL)));
+  return static_cast<double>(h >> 11) * 0x1.0p-52 - 1.0;
+}
+
+double wrap(double a) { return a - 2 * kPi * std::floor((a + kPi) / (2 * kPi)); }  // into [-pi, pi)
+
+// A smooth shape in parameter form. Parameters are Vec3 so that the sphere can use its own points.
+struct Shape {
+  virtual ~Shape() = default;
+  virtual Vec3 point(const Vec3& q) const = 0;
+  virtual Vec3 normal(const Vec3& q) const = 0;
+  virtual Vec3 average(std::initializer_list<Vec3> qs) const = 0;  // parameter of the "middle" of the points
+  virtual bool rough(const Vec3& q) const = 0;
+};
+
+struct SphereShape final : Shape {
+  Vec3 point(const Vec3& q) const override { return q; }
+  Vec3 normal(const Vec3& q) const override { return q; }
+  Vec3 average(std::initializer_list<Vec3> qs) const override {
+    Vec3 s = Vec3::Zero();
+    for (const Vec3& q : qs) s += q;
+    return s.normalized();
+  }
+  bool rough(const Vec3& q) const override { return q.z() > 0.2; }  // a cap: 40% of the area
+};
+
+// Angle parameters (u around the ring, v around the tube) averaged across the seam.
+Vec3 average_angles(std::initializer_list<Vec3> qs, bool periodic) {
+  const Vec3& first = *qs.begin();
+  Vec3 s = Vec3::Zero();
+  for (const Vec3& q : qs) {
+    Vec3 d = q - first;
+    if (periodic) d = Vec3(wrap(d.x()), wrap(d.y()), 0.0);
+    s += d;
+  }
+  return first + s / static_cast<double>(qs.size());
+}
+
+struct TorusShape final : Shape {
+  static constexpr double R = 1.0, r = 0.4;
+  Vec3 point(const Vec3& q) const override {
+    const double u = q.x(), v = q.y();
+    return {(R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v)};
+  }
+  Vec3 normal(const Vec3& q) const override {
+    const double u = q.x(), v = q.y();
+    return {std::cos(v) * std::cos(u), std::cos(v) * std::sin(u), std::sin(v)};
+  }
+  Vec3 average(std::initializer_list<Vec3> qs) const override { return average_angles(qs, true); }
+  bool rough(const Vec3& q) const override { return std::cos(q.x()) > 0.2; }  // a sector of the ring
+};
+
+struct PatchShape final : Shape {
+  // Height field z = h sin(pi u) sin(pi v) + 0.1 u over the unit square.
+  static constexpr double h = 0.15;
+  Vec3 point(const Vec3& q) const override {
+    return {q.x(), q.y(), h * std::sin(kPi * q.x()) * std::sin(kPi * q.y()) + 0.1 * q.x()};
+  }
+  Vec3 normal(const Vec3& q) const override {
+    const double fu = h * kPi * std::cos(kPi * q.x()) * std::sin(kPi * q.y()) + 0.1;
+    const double fv = h * kPi * std::sin(kPi * q.x()) * std::cos(kPi * q.y());
+    return Vec3(-fu, -fv, 1.0).normalized();
+  }
+  Vec3 average(std::initializer_list<Vec3> qs) const override { return average_angles(qs, false); }
+  bool rough(const Vec3& q) const override {
+    return (q.x() - 0.62) * (q.x() - 0.62) + (q.y() - 0.42) * (q.y() - 0.42) < 0.28 * 0.28;
+  }
+};
+
+// n x m grid of quads, each split along alternating diagonals so that vertices alternate between valence 8 and 4
+// inside (an irregular base: its hierarchy is unique). Parameters (u, v) = (2 pi i / n, 2 pi j / m) when periodic,
+// (i / n, j / m) otherwise.
+void grid_base(int n, int m, bool periodic, std::vector<Vec3>& params, std::vector<Triangle>& tris) {
+  const int cols = periodic ? n : n + 1, rows = periodic ? m : m + 1;
+  auto id = [&](int i, int j) { return static_cast<Index>((j % rows) * cols + (i % cols)); };
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < cols; ++i)
+      params.emplace_back(periodic ? 2 * kPi * i / n : double(i) / n, periodic ? 2 * kPi * j / m : double(j) / m,
+                          0.0);
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < n; ++i) {
+      const Index a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+      if ((i + j) % 2 == 0) {
+        tris.push_back({a, b, c});
+        tris.push_back({a, c, d});
+      } else {
+        tris.push_back({a, b, d});
+        tris.push_back({b, c, d});
+      }
+    }
+}
+
+void icosahedron(std::vector<Vec3>& params, std::vector<Triangle>& tris) {
+  const double p = (1.0 + std::sqrt(5.0)) / 2.0;
+  const double v[12][3] = {{-1, p, 0}, {1, p, 0}, {-1, -p, 0}, {1, -p, 0}, {0, -1, p}, {0, 1, p},
+                           {0, -1, -p}, {0, 1, -p}, {p, 0, -1}, {p, 0, 1}, {-p, 0, -1}, {-p, 0, 1}};
+  const Index f[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                          {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                          {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  for (const auto& q : v) params.push_back(Vec3(q[0], q[1], q[2]).normalized());
+  for (const auto& t : f) tris.push_back({t[0], t[1], t[2]});
+}
+
+}  // namespace
+
+ExampleShape parse_example_shape(const std::string& name) {
+  if (name == "sphere") return ExampleShape::Sphere;
+  if (name == "torus") return ExampleShape::Torus;
+  if (name == "patch") return ExampleShape::Patch;
+  throw InvalidArgument("unknown example '" + name + "' (choose sphere, torus or patch)");
+}
+
+std::vector<std::string> example_shape_names() { return {"sphere", "torus", "patch"}; }
+
+Example make_example(ExampleShape kind, const ExampleOptions& options) {
+  if (options.levels < 0 || options.levels > 10)
+    throw InvalidArgument("example levels must be in 0..10, got " + std::to_string(options.levels));
+  if (!(options.roughness >= 0.0)) throw InvalidArgument("example roughness must be >= 0");
+
+  SphereShape sphere;
+  TorusShape torus;
+  PatchShape patch;
+  const Shape& shape = kind == ExampleShape::Sphere ? static_cast<const Shape&>(sphere)
+                       : kind == ExampleShape::Torus ? static_cast<const Shape&>(torus)
+                                                     : static_cast<const Shape&>(patch);
+  std::vector<Vec3> params;
+  TriangleMesh mesh;
+  if (kind == ExampleShape::Sphere)
+    icosahedron(params, mesh.triangles);
+  else
+    grid_base(kind == ExampleShape::Torus ? 8 : 4, 4, kind == ExampleShape::Torus, params, mesh.triangles);
+  for (const Vec3& q : params) mesh.positions.push_back(shape.point(q));
+
+  Example ex;
+  ex.base = mesh;
+  ex.levels = options.levels;
+  for (int level = 1; level <= options.levels; ++level) {
+    const MeshTopology topo = build_topology(mesh);
+    double mean_edge = 0.0;
+    for (const auto& e : topo.edges) mean_edge += (shape.point(params[e[0]]) - shape.point(params[e[1]])).norm();
+    const double amplitude = options.roughness * 0.5 * mean_edge / static_cast<double>(topo.num_edges());
+    SubdivisionStep step = subdivide_1to4(mesh, topo);
+    for (Index e = 0; e < topo.num_edges(); ++e) {
+      const Index m = step.num_even + e;
+      const Vec3 q = shape.average({params[topo.edges[e][0]], params[topo.edges[e][1]]});
+      Vec3 x = shape.point(q);
+      if (shape.rough(q)) x += amplitude * noise(options.seed, m) * shape.normal(q);
+      params.push_back(q);
+      mesh.positions.push_back(x);
+    }
+    mesh.triangles = std::move(step.triangles);
+  }
+
+  ex.vertex_truth.resize(mesh.num_vertices());
+  for (Index v = 0; v < mesh.num_vertices(); ++v) ex.vertex_truth[v] = shape.rough(params[v]) ? 1 : 0;
+  ex.face_truth.resize(mesh.num_faces());
+  for (Index f = 0; f < mesh.num_faces(); ++f) {
+    const Triangle& t = mesh.triangles[f];
+    ex.face_truth[f] = shape.rough(shape.average({params[t[0]], params[t[1]], params[t[2]]})) ? 1 : 0;
+  }
+  ex.mesh = std::move(mesh);
+  return ex;
+}
+
+}  // namespace rugosa

@@ -1,0 +1,254 @@
+// Format dispatch, file mapping, atomic writes and label files.
+
+#include "io/io_internal.hpp"
+
+#include <rugosa/errors.hpp>
+#include <rugosa/io.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace rugosa {
+namespace io_detail {
+
+std::string non_triangle_message(std::size_t n) {
+  return fmt::format("face has {} vertices; rugosa needs triangles (--triangulate fan-splits convex polygons)", n);
+}
+
+void check_count_fits(std::uint64_t count, std::uint64_t min_bytes, std::uint64_t available, const char* what,
+                      const std::string& name, const std::string& location) {
+  if (count > 0xfffffffeULL)
+    throw InputError(name, location, fmt::format("{} {} exceed the 32-bit limit of rugosa", count, what));
+  if (count > available / std::max<std::uint64_t>(min_bytes, 1))
+    throw InputError(name, location,
+                     fmt::format("header declares {} {} but only {} bytes follow", count, what, available));
+}
+
+void FaceSink::add_polygon(const Index* ids, std::size_t n, std::string location) {
+  if (n == 3) {
+    add_triangle(ids[0], ids[1], ids[2]);
+    return;
+  }
+  if (!triangulate_ || n < 3) {
+    if (n < 3) throw InputError("", location, fmt::format("face has {} vertices, fewer than 3", n));
+    throw InputError("", location, non_triangle_message(n));
+  }
+  polygons_.push_back({polygon_ids_.size(), n, std::move(location)});
+  polygon_ids_.insert(polygon_ids_.end(), ids, ids + n);
+  for (std::size_t i = 1; i + 1 < n; ++i) mesh_.triangles.push_back({ids[0], ids[i], ids[i + 1]});
+}
+
+std::size_t FaceSink::finish(const std::string& name) {
+  for (const Polygon& poly : polygons_) {
+    const Index* ids = polygon_ids_.data() + poly.first;
+    const auto& x = mesh_.positions;
+    Vec3 normal = Vec3::Zero();  // Newell's normal
+    for (std::size_t i = 0; i < poly.count; ++i) normal += x[ids[i]].cross(x[ids[(i + 1) % poly.count]]);
+    for (std::size_t i = 0; i < poly.count; ++i) {
+      const Vec3& a = x[ids[i]];
+      const Vec3& b = x[ids[(i + 1) % poly.count]];
+      const Vec3& c = x[ids[(i + 2) % poly.count]];
+      if ((b - a).cross(c - b).dot(normal) < -1e-12 * normal.squaredNorm())
+        throw InputError(name, poly.location,
+                         fmt::format("polygon with {} vertices is not convex; cannot fan-split it", poly.count));
+    }
+  }
+  return polygons_.size();
+}
+
+}  // namespace io_detail
+
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// A read-only view of a whole file: mapped when it is a regular file, read otherwise.
+class FileBytes {
+ public:
+  explicit FileBytes(const std::filesystem::path& path) {
+    const std::string name = path.string();
+    fd_ = ::open(name.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) throw InputError(name, "", fmt::format("cannot open: {}", std::strerror(errno)));
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0) throw InputError(name, "", fmt::format("cannot stat: {}", std::strerror(errno)));
+    if (S_ISDIR(st.st_mode)) throw InputError(name, "", "is a directory, not a mesh file");
+    if (S_ISREG(st.st_mode) && st.st_size > 0) {
+      size_ = static_cast<std::size_t>(st.st_size);
+      void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd_, 0);
+      if (p != MAP_FAILED) {
+        map_ = p;
+        ::madvise(p, size_, MADV_SEQUENTIAL);
+        return;
+      }
+    }
+    char buf[1 << 16];  // pipes and special files
+    for (ssize_t n; (n = ::read(fd_, buf, sizeof buf)) != 0;) {
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        throw InputError(name, "", fmt::format("cannot read: {}", std::strerror(errno)));
+      }
+      data_.append(buf, static_cast<std::size_t>(n));
+    }
+  }
+  ~FileBytes() {
+    if (map_) ::munmap(map_, size_);
+    if (fd_ >= 0) ::close(fd_);
+  }
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+  std::string_view view() const {
+    return map_ ? std::string_view(static_cast<const char*>(map_), size_) : std::string_view(data_);
+  }
+
+ private:
+  int fd_ = -1;
+  void* map_ = nullptr;
+  std::size_t size_ = 0;
+  std::string data_;
+};
+
+MeshFormat sniff(std::string_view b, const std::string& name) {
+  std::size_t i = 0;
+  while (i < b.size() && std::isspace(static_cast<unsigned char>(b[i]))) ++i;
+  const std::string_view s = b.substr(i);
+  if (s.starts_with("ply")) return MeshFormat::Ply;
+  const std::string_view first = s.substr(0, s.find_first_of(" \t\r\n"));
+  if (first.ends_with("OFF")) return MeshFormat::Off;
+  if (s.starts_with("solid")) return MeshFormat::Stl;
+  for (const char* key : {"v ", "f ", "#", "o ", "g ", "mtllib", "vn ", "vt "})
+    if (s.starts_with(key)) return MeshFormat::Obj;
+  if (b.size() >= 84) {
+    std::uint32_t n = 0;
+    std::memcpy(&n, b.data() + 80, 4);
+    if (84 + 50 * std::uint64_t{n} == b.size()) return MeshFormat::Stl;
+  }
+  throw InputError(name, "", "unknown mesh format (use a .off, .obj, .ply or .stl file)");
+}
+
+}  // namespace
+
+std::optional<MeshFormat> format_from_extension(const std::filesystem::path& path) {
+  const std::string ext = lower(path.extension().string());
+  if (ext == ".off") return MeshFormat::Off;
+  if (ext == ".obj") return MeshFormat::Obj;
+  if (ext == ".ply") return MeshFormat::Ply;
+  if (ext == ".stl") return MeshFormat::Stl;
+  return std::nullopt;
+}
+
+MeshFile read_mesh_from_memory(std::string_view bytes, const std::string& name, const ReadOptions& options) {
+  if (bytes.empty()) throw InputError(name, "", "empty file");
+  const MeshFormat format = options.format ? *options.format : sniff(bytes, name);
+  try {
+    switch (format) {
+      case MeshFormat::Off: return io_detail::read_off(bytes, name, options);
+      case MeshFormat::Obj: return io_detail::read_obj(bytes, name, options);
+      case MeshFormat::Ply: return io_detail::read_ply(bytes, name, options);
+      case MeshFormat::Stl: return io_detail::read_stl(bytes, name, options);
+    }
+  } catch (const InputError& e) {
+    if (e.file().empty()) throw InputError(name, e.location(), e.problem());  // from FaceSink
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw InputError(name, "", "out of memory while reading");
+  }
+  throw InputError(name, "", "unknown mesh format");
+}
+
+MeshFile read_mesh(const std::filesystem::path& path, const ReadOptions& options) {
+  ReadOptions opts = options;
+  if (!opts.format) opts.format = format_from_extension(path);
+  FileBytes bytes(path);
+  return read_mesh_from_memory(bytes.view(), path.string(), opts);
+}
+
+std::string encode_mesh(const TriangleMesh& mesh, MeshFormat format, const MeshAttributes& attributes,
+                        const WriteOptions& options) {
+  auto check = [](std::size_t got, std::size_t want, const std::string& what) {
+    if (got != 0 && got != want)
+      throw InvalidArgument(fmt::format("{} has {} entries, expected {}", what, got, want));
+  };
+  check(attributes.vertex_colors.size(), mesh.num_vertices(), "vertex colours");
+  check(attributes.face_colors.size(), mesh.num_faces(), "face colours");
+  for (const auto& s : attributes.vertex_scalars) check(s.values.size(), mesh.num_vertices(), "vertex " + s.name);
+  for (const auto& s : attributes.face_scalars) check(s.values.size(), mesh.num_faces(), "face " + s.name);
+  for (const auto& s : attributes.face_integers) check(s.values.size(), mesh.num_faces(), "face " + s.name);
+  switch (format) {
+    case MeshFormat::Off: return io_detail::encode_off(mesh, attributes);
+    case MeshFormat::Obj: return io_detail::encode_obj(mesh, attributes);
+    case MeshFormat::Ply: return io_detail::encode_ply(mesh, attributes, options);
+    case MeshFormat::Stl: return io_detail::encode_stl(mesh, options);
+  }
+  throw InvalidArgument("unknown mesh format");
+}
+
+void write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh, const MeshAttributes& attributes,
+                const WriteOptions& options) {
+  const auto format = options.format ? options.format : format_from_extension(path);
+  if (!format)
+    throw InvalidArgument(fmt::format("{}: unknown output format (use .off, .obj, .ply or .stl)", path.string()));
+  write_file_atomic(path, encode_mesh(mesh, *format, attributes, options));
+}
+
+void write_file_atomic(const std::filesystem::path& path, std::string_view bytes) {
+  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  std::string tmpl = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
+  const int fd = ::mkstemp(tmpl.data());
+  if (fd < 0) throw OutputError(fmt::format("{}: cannot create: {}", path.string(), std::strerror(errno)));
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(fd, 0666 & ~mask);
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = errno;
+      ::close(fd);
+      ::unlink(tmpl.c_str());
+      throw OutputError(fmt::format("{}: cannot write: {}", path.string(), std::strerror(err)));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0 || ::rename(tmpl.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmpl.c_str());
+    throw OutputError(fmt::format("{}: cannot write: {}", path.string(), std::strerror(err)));
+  }
+}
+
+void write_labels(const std::filesystem::path& path, const std::vector<std::int32_t>& labels) {
+  std::string out;
+  out.reserve(labels.size() * 3);
+  for (std::int32_t l : labels) {
+    io_detail::append_number(out, std::int64_t{l});
+    out += '\n';
+  }
+  write_file_atomic(path, out);
+}
+
+std::vector<std::int32_t> read_labels(const std::filesystem::path& path) {
+  FileBytes bytes(path);
+  const std::string name = path.string();
+  io_detail::TextCursor cur(bytes.view(), name);
+  std::vector<std::int32_t> labels;
+  cur.skip_space('#');
+  while (!cur.at_end()) {
+    const std::int64_t v = cur.signed_integer("a label");
+    if (v < INT32_MIN || v > INT32_MAX) cur.fail("label out of the 32-bit range");
+    labels.push_back(static_cast<std::int32_t>(v));
+    cur.skip_space('#');
+  }
+  return labels;
+}
+
+}  // namespace rugosa

@@ -1,0 +1,413 @@
+// PLY reader (Turk 1994): ASCII, binary little and big endian; x, y, z of any scalar type; faces as a list
+// property `vertex_indices` (or `vertex_index`) with any count and index types. Other elements and
+// properties are skipped. Fast paths for fixed-size vertex records and plain triangle lists.
+
+#include "io/io_internal.hpp"
+
+#include <bit>
+#include <cstring>
+#include <fmt/format.h>
+#include <optional>
+
+namespace rugosa::io_detail {
+namespace {
+
+enum class PlyType : std::uint8_t { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
+
+std::size_t type_size(PlyType t) {
+  constexpr std::size_t sizes[] = {1, 1, 2, 2, 4, 4, 4, 8};
+  return sizes[static_cast<int>(t)];
+}
+
+std::optional<PlyType> parse_type(std::string_view s) {
+  if (s == "char" || s == "int8") return PlyType::Int8;
+  if (s == "uchar" || s == "uint8") return PlyType::UInt8;
+  if (s == "short" || s == "int16") return PlyType::Int16;
+  if (s == "ushort" || s == "uint16") return PlyType::UInt16;
+  if (s == "int" || s == "int32") return PlyType::Int32;
+  if (s == "uint" || s == "uint32") return PlyType::UInt32;
+  if (s == "float" || s == "float32") return PlyType::Float32;
+  if (s == "double" || s == "float64") return PlyType::Float64;
+  return std::nullopt;
+}
+
+struct Property {
+  std::string name;
+  PlyType type = PlyType::Float32;
+  bool is_list = false;
+  PlyType count_type = PlyType::UInt8;
+};
+
+struct Element {
+  std::string name;
+  std::uint64_t count = 0;
+  std::vector<Property> props;
+  std::string location;  // where the header declares it
+  bool fixed_size() const {
+    for (const Property& p : props)
+      if (p.is_list) return false;
+    return true;
+  }
+  std::size_t min_record_bytes() const {
+    std::size_t s = 0;
+    for (const Property& p : props) s += p.is_list ? type_size(p.count_type) : type_size(p.type);
+    return s;
+  }
+  int find(std::string_view n) const {
+    for (std::size_t i = 0; i < props.size(); ++i)
+      if (props[i].name == n) return static_cast<int>(i);
+    return -1;
+  }
+};
+
+enum class Encoding { Ascii, LittleEndian, BigEndian };
+
+template <typename T>
+T load_raw(const char* p, bool swap) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  if constexpr (sizeof(T) > 1) {
+    if (swap) {
+      using U = std::conditional_t<sizeof(T) == 2, std::uint16_t,
+                                   std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>>;
+      U u = std::bit_cast<U>(v);
+      if constexpr (sizeof(T) == 2) u = static_cast<U>((u >> 8) | (u << 8));
+      if constexpr (sizeof(T) == 4) u = __builtin_bswap32(u);
+      if constexpr (sizeof(T) == 8) u = __builtin_bswap64(u);
+      v = std::bit_cast<T>(u);
+    }
+  }
+  return v;
+}
+
+double load(const char* p, PlyType t, bool swap) {
+  switch (t) {
+    case PlyType::Int8: return load_raw<std::int8_t>(p, swap);
+    case PlyType::UInt8: return load_raw<std::uint8_t>(p, swap);
+    case PlyType::Int16: return load_raw<std::int16_t>(p, swap);
+    case PlyType::UInt16: return load_raw<std::uint16_t>(p, swap);
+    case PlyType::Int32: return load_raw<std::int32_t>(p, swap);
+    case PlyType::UInt32: return load_raw<std::uint32_t>(p, swap);
+    case PlyType::Float32: return load_raw<float>(p, swap);
+    case PlyType::Float64: return load_raw<double>(p, swap);
+  }
+  return 0;
+}
+
+bool is_integer(PlyType t) { return t != PlyType::Float32 && t != PlyType::Float64; }
+
+class PlyReader {
+ public:
+  PlyReader(std::string_view bytes, const std::string& name, const ReadOptions& options)
+      : bytes_(bytes), name_(name), cur_(bytes, name), sink_(out_.mesh, options.triangulate) {
+    out_.format = MeshFormat::Ply;
+  }
+
+  MeshFile run() {
+    parse_header();
+    for (const Element& e : elements_) {
+      if (encoding_ == Encoding::Ascii)
+        read_ascii(e);
+      else
+        read_binary(e);
+    }
+    if (encoding_ == Encoding::Ascii) {
+      cur_.skip_space();
+      if (!cur_.at_end()) cur_.fail("unexpected content after the last element the header declares");
+    }
+    if (!have_vertices_) throw InputError(name_, "", "no 'vertex' element with x, y, z properties");
+    if (max_index_ >= out_.mesh.positions.size() && !out_.mesh.triangles.empty())
+      throw InputError(name_, location_of(max_index_at_),
+                       fmt::format("face uses vertex {} but there are {} vertices", max_index_,
+                                   out_.mesh.positions.size()));
+    out_.polygons_split = sink_.finish(name_);
+    return std::move(out_);
+  }
+
+ private:
+  [[noreturn]] void fail_byte(std::size_t offset, const std::string& problem) const {
+    throw InputError(name_, "byte " + std::to_string(offset), problem);
+  }
+
+  void parse_header() {
+    if (!bytes_.starts_with("ply")) throw InputError(name_, "line 1", "missing the 'ply' magic line");
+    cur_.skip_line();
+    bool have_format = false;
+    while (true) {
+      if (cur_.at_end()) cur_.fail("the header has no 'end_header' line");
+      cur_.skip_blanks();
+      const char* at = cur_.pos();
+      const std::string_view key = cur_.token();
+      const std::string where = "line " + std::to_string(++header_line_ + 1);
+      if (key == "end_header") {
+        cur_.skip_line();
+        break;
+      }
+      if (key == "comment" || key == "obj_info" || key.empty()) {
+        cur_.skip_line();
+        continue;
+      }
+      if (key == "format") {
+        cur_.skip_blanks();
+        const std::string_view f = cur_.token();
+        if (f == "ascii") encoding_ = Encoding::Ascii;
+        else if (f == "binary_little_endian") encoding_ = Encoding::LittleEndian;
+        else if (f == "binary_big_endian") encoding_ = Encoding::BigEndian;
+        else cur_.fail_at(at, fmt::format("unknown PLY format '{}'", f.substr(0, 32)));
+        have_format = true;
+      } else if (key == "element") {
+        Element e;
+        cur_.skip_blanks();
+        e.name = std::string(cur_.token());
+        e.count = cur_.unsigned_integer("the element count");
+        e.location = where;
+        elements_.push_back(std::move(e));
+      } else if (key == "property") {
+        if (elements_.empty()) cur_.fail_at(at, "property before any element");
+        Property p;
+        cur_.skip_blanks();
+        std::string_view t = cur_.token();
+        if (t == "list") {
+          p.is_list = true;
+          cur_.skip_blanks();
+          const std::string_view ct = cur_.token();
+          const auto c = parse_type(ct);
+          if (!c || !is_integer(*c)) cur_.fail_at(at, fmt::format("bad list count type '{}'", ct.substr(0, 32)));
+          p.count_type = *c;
+          cur_.skip_blanks();
+          t = cur_.token();
+        }
+        const auto ty = parse_type(t);
+        if (!ty) cur_.fail_at(at, fmt::format("unknown property type '{}'", t.substr(0, 32)));
+        p.type = *ty;
+        cur_.skip_blanks();
+        p.name = std::string(cur_.token());
+        elements_.back().props.push_back(std::move(p));
+      } else {
+        cur_.fail_at(at, fmt::format("unknown header keyword '{}'", key.substr(0, 32)));
+      }
+      cur_.skip_line();
+    }
+    if (!have_format) throw InputError(name_, "", "the header has no 'format' line");
+    body_ = cur_.pos();
+  }
+
+  // Roles of an element's properties for rugosa.
+  struct Roles {
+    bool is_vertex = false, is_face = false;
+    int x = -1, y = -1, z = -1, indices = -1;
+  };
+  Roles roles_of(const Element& e) {
+    Roles r;
+    if (e.name == "vertex") {
+      r.x = e.find("x"), r.y = e.find("y"), r.z = e.find("z");
+      if (r.x < 0 || r.y < 0 || r.z < 0) throw InputError(name_, e.location, "vertex element without x, y, z");
+      for (int k : {r.x, r.y, r.z})
+        if (e.props[k].is_list) throw InputError(name_, e.location, "vertex coordinate declared as a list");
+      if (have_vertices_) throw InputError(name_, e.location, "second vertex element");
+      r.is_vertex = true;
+      have_vertices_ = true;
+      const PlyType tx = e.props[r.x].type;
+      out_.precision = (tx == PlyType::Float32 && e.props[r.y].type == tx && e.props[r.z].type == tx)
+                           ? Precision::Float32
+                           : Precision::Float64;
+    } else if (e.name == "face") {
+      r.indices = e.find("vertex_indices");
+      if (r.indices < 0) r.indices = e.find("vertex_index");
+      if (r.indices < 0 || !e.props[r.indices].is_list)
+        throw InputError(name_, e.location, "face element without a 'vertex_indices' list");
+      if (!is_integer(e.props[r.indices].type))
+        throw InputError(name_, e.location, "face vertex indices of a floating-point type");
+      r.is_face = true;
+    }
+    return r;
+  }
+
+  // Where an error at `at` is, as the user sees it.
+  std::string location_of(const char* at) const {
+    if (encoding_ == Encoding::Ascii) return "line " + std::to_string(cur_.line_of(at));
+    return "byte " + std::to_string(at - bytes_.data());
+  }
+
+  void note_max(Index m, const char* at) {
+    if (max_index_ == kNone || m > max_index_) {
+      max_index_ = m;
+      max_index_at_ = at;
+    }
+  }
+
+  void add_face(const Index* ids, std::size_t n, const char* at) {
+    for (std::size_t c = 0; c < n; ++c) note_max(ids[c], at);
+    if (n == 3)
+      sink_.add_triangle(ids[0], ids[1], ids[2]);
+    else
+      sink_.add_polygon(ids, n, location_of(at));
+  }
+
+  Index checked_index(double v, const char* at, std::uint64_t face) {
+    if (v < 0 || v > 0xfffffffe)
+      throw InputError(name_, location_of(at), fmt::format("face {} has vertex index {}, out of range", face, v));
+    return static_cast<Index>(v);
+  }
+
+  void read_binary(const Element& e) {
+    const bool swap = (encoding_ == Encoding::BigEndian) != (std::endian::native == std::endian::big);
+    const Roles r = roles_of(e);
+    const std::size_t offset = static_cast<std::size_t>(body_ - bytes_.data());
+    const std::size_t available = bytes_.size() - offset;
+    check_count_fits(e.count, std::max<std::size_t>(e.min_record_bytes(), 1), available, (e.name + " records").c_str(),
+                     name_, e.location);
+    if (e.fixed_size()) {
+      const std::size_t stride = e.min_record_bytes();
+      if (r.is_vertex) {
+        std::size_t off[3] = {0, 0, 0};
+        PlyType ty[3] = {};
+        const int which[3] = {r.x, r.y, r.z};
+        for (int c = 0; c < 3; ++c) {
+          for (int k = 0; k < which[c]; ++k) off[c] += type_size(e.props[k].type);
+          ty[c] = e.props[which[c]].type;
+        }
+        auto& pos = out_.mesh.positions;
+        pos.resize(e.count);
+        const char* p = body_;
+        const bool floats = !swap && ty[0] == PlyType::Float32 && ty[1] == ty[0] && ty[2] == ty[0];
+        const bool doubles = !swap && ty[0] == PlyType::Float64 && ty[1] == ty[0] && ty[2] == ty[0];
+        for (std::uint64_t i = 0; i < e.count; ++i, p += stride) {
+          Vec3& v = pos[i];
+          if (floats) {
+            float f[3];
+            for (int c = 0; c < 3; ++c) std::memcpy(&f[c], p + off[c], 4);
+            v = Vec3(f[0], f[1], f[2]);
+          } else if (doubles) {
+            for (int c = 0; c < 3; ++c) std::memcpy(&v[c], p + off[c], 8);
+          } else {
+            for (int c = 0; c < 3; ++c) v[c] = load(p + off[c], ty[c], swap);
+          }
+          if (!v.allFinite())
+            fail_byte(static_cast<std::size_t>(p - bytes_.data()), fmt::format("vertex {} has a non-finite coordinate", i));
+        }
+      }
+      body_ += e.count * stride;
+      return;
+    }
+    const char* end = bytes_.data() + bytes_.size();
+    const char* p = body_;
+    auto need = [&](std::size_t n, std::uint64_t i) {
+      if (static_cast<std::size_t>(end - p) < n)
+        fail_byte(static_cast<std::size_t>(p - bytes_.data()),
+                  fmt::format("unexpected end of file in {} {} of {} (binary PLY cut short)", e.name, i, e.count));
+    };
+    // Fast path: faces that are one list of uchar counts and 32-bit indices.
+    const bool plain_faces = r.is_face && e.props.size() == 1 && e.props[0].count_type == PlyType::UInt8 &&
+                             (e.props[0].type == PlyType::Int32 || e.props[0].type == PlyType::UInt32) && !swap;
+    if (r.is_face) out_.mesh.triangles.reserve(out_.mesh.triangles.size() + e.count);
+    std::vector<Index> ids;
+    for (std::uint64_t i = 0; i < e.count; ++i) {
+      if (plain_faces) {
+        need(1, i);
+        const std::size_t n = static_cast<std::uint8_t>(*p);
+        need(1 + 4 * n, i);
+        if (n == 3) {
+          std::int32_t t[3];
+          std::memcpy(t, p + 1, 12);
+          const Index a = static_cast<Index>(t[0]), b = static_cast<Index>(t[1]), c = static_cast<Index>(t[2]);
+          if (e.props[0].type == PlyType::Int32 && (t[0] < 0 || t[1] < 0 || t[2] < 0))
+            fail_byte(static_cast<std::size_t>(p - bytes_.data()), fmt::format("face {} has a negative vertex index", i));
+          note_max(std::max({a, b, c}), p);
+          sink_.add_triangle(a, b, c);
+          p += 13;
+          continue;
+        }
+      }
+      for (std::size_t k = 0; k < e.props.size(); ++k) {
+        const Property& prop = e.props[k];
+        if (!prop.is_list) {
+          need(type_size(prop.type), i);
+          p += type_size(prop.type);
+          continue;
+        }
+        const char* list_at = p;
+        need(type_size(prop.count_type), i);
+        const double count = load(p, prop.count_type, swap);
+        p += type_size(prop.count_type);
+        if (count < 0) fail_byte(static_cast<std::size_t>(list_at - bytes_.data()), "negative list length");
+        const std::size_t n = static_cast<std::size_t>(count);
+        need(n * type_size(prop.type), i);
+        if (r.is_face && static_cast<int>(k) == r.indices) {
+          if (n != 3 && !sink_.triangulate()) fail_byte(static_cast<std::size_t>(list_at - bytes_.data()), non_triangle_message(n));
+          ids.resize(n);
+          for (std::size_t c = 0; c < n; ++c)
+            ids[c] = checked_index(load(p + c * type_size(prop.type), prop.type, swap), list_at, i);
+          add_face(ids.data(), n, list_at);
+        }
+        p += n * type_size(prop.type);
+      }
+    }
+    body_ = p;
+  }
+
+  void read_ascii(const Element& e) {
+    const Roles r = roles_of(e);
+    cur_.set_pos(body_);
+    // Every value takes at least two bytes ("0 ").
+    check_count_fits(e.count, 2 * std::max<std::size_t>(e.props.size(), 1), cur_.remaining(),
+                     (e.name + " records").c_str(), name_, e.location);
+    if (r.is_vertex) out_.mesh.positions.resize(e.count);
+    if (r.is_face) out_.mesh.triangles.reserve(out_.mesh.triangles.size() + e.count);
+    std::vector<Index> ids;
+    for (std::uint64_t i = 0; i < e.count; ++i) {
+      for (std::size_t k = 0; k < e.props.size(); ++k) {
+        const Property& prop = e.props[k];
+        cur_.skip_space();
+        if (cur_.at_end())
+          cur_.fail(fmt::format("unexpected end of file in {} {} of {}", e.name, i, e.count));
+        if (!prop.is_list) {
+          const double v = cur_.number("a number");
+          if (r.is_vertex) {
+            if (static_cast<int>(k) == r.x) out_.mesh.positions[i].x() = v;
+            if (static_cast<int>(k) == r.y) out_.mesh.positions[i].y() = v;
+            if (static_cast<int>(k) == r.z) out_.mesh.positions[i].z() = v;
+          }
+          continue;
+        }
+        const char* list_at = cur_.pos();
+        const std::uint64_t n = cur_.unsigned_integer("a list length");
+        if (n > cur_.remaining()) cur_.fail_at(list_at, "list longer than the rest of the file");
+        const bool face_list = r.is_face && static_cast<int>(k) == r.indices;
+        if (face_list && n != 3 && !sink_.triangulate()) cur_.fail_at(list_at, non_triangle_message(n));
+        ids.resize(face_list ? n : 0);
+        for (std::uint64_t c = 0; c < n; ++c) {
+          cur_.skip_space();
+          const double v = cur_.number("a list entry");
+          if (face_list) ids[c] = checked_index(v, list_at, i);
+        }
+        if (face_list) add_face(ids.data(), n, list_at);
+      }
+      if (r.is_vertex && !out_.mesh.positions[i].allFinite())
+        cur_.fail(fmt::format("vertex {} has a non-finite coordinate", i));
+    }
+    body_ = cur_.pos();
+  }
+
+  static constexpr Index kNone = kInvalidIndex;
+  std::string_view bytes_;
+  const std::string& name_;
+  TextCursor cur_;
+  MeshFile out_;
+  FaceSink sink_;
+  std::vector<Element> elements_;
+  Encoding encoding_ = Encoding::Ascii;
+  const char* body_ = nullptr;
+  std::size_t header_line_ = 0;
+  bool have_vertices_ = false;
+  Index max_index_ = kNone;
+  const char* max_index_at_ = nullptr;
+};
+
+}  // namespace
+
+MeshFile read_ply(std::string_view bytes, const std::string& name, const ReadOptions& options) {
+  return PlyReader(bytes, name, options).run();
+}
+
+}  // namespace rugosa::io_detail

@@ -1,0 +1,196 @@
+// Linear-time adjacency of an indexed triangle mesh. Edges are found by bucketing half-edges on their
+// smaller endpoint (a counting sort), so no hash map and no global sort is needed.
+
+#include <rugosa/topology.hpp>
+
+#include <algorithm>
+#include <cassert>
+#include <numeric>
+
+namespace rugosa {
+namespace {
+
+struct HalfEdgeKey {
+  Index hi;      // larger endpoint
+  Index corner;  // 3 f + k
+};
+
+void sort_bucket(HalfEdgeKey* first, HalfEdgeKey* last) {
+  auto less = [](const HalfEdgeKey& a, const HalfEdgeKey& b) {
+    return a.hi != b.hi ? a.hi < b.hi : a.corner < b.corner;
+  };
+  if (last - first > 16) {
+    std::sort(first, last, less);
+    return;
+  }
+  for (HalfEdgeKey* i = first + 1; i < last; ++i) {  // buckets hold ~3 entries: insertion sort
+    HalfEdgeKey key = *i;
+    HalfEdgeKey* j = i;
+    for (; j > first && less(key, *(j - 1)); --j) *j = *(j - 1);
+    *j = key;
+  }
+}
+
+// Compressed adjacency lists from (owner, item) pairs given by `for_each(emit)`.
+template <typename ForEach>
+void build_csr(Index num_owners, ForEach for_each, std::vector<Index>& offsets, std::vector<Index>& items) {
+  offsets.assign(std::size_t{num_owners} + 1, 0);
+  for_each([&](Index owner, Index) { ++offsets[owner + 1]; });
+  std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
+  items.resize(offsets.back());
+  std::vector<Index> cursor(offsets.begin(), offsets.end() - 1);
+  for_each([&](Index owner, Index item) { items[cursor[owner]++] = item; });
+}
+
+}  // namespace
+
+MeshTopology build_topology(const TriangleMesh& mesh) {
+  const Index nv = mesh.num_vertices();
+  const Index nf = mesh.num_faces();
+  MeshTopology topo;
+
+  std::vector<Index> offsets(std::size_t{nv} + 1, 0);
+  for (const Triangle& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      assert(t[k] < nv);
+      ++offsets[std::min(t[k], t[(k + 1) % 3]) + 1];
+    }
+  std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
+  std::vector<HalfEdgeKey> keys(std::size_t{3} * nf);
+  {
+    std::vector<Index> cursor(offsets.begin(), offsets.end() - 1);
+    for (Index f = 0; f < nf; ++f)
+      for (int k = 0; k < 3; ++k) {
+        const Index a = mesh.triangles[f][k], b = mesh.triangles[f][(k + 1) % 3];
+        keys[cursor[std::min(a, b)]++] = {std::max(a, b), 3 * f + static_cast<Index>(k)};
+      }
+  }
+
+  topo.face_edges.resize(nf);
+  topo.edges.reserve(std::size_t{3} * nf / 2 + 1);
+  topo.edge_faces.reserve(topo.edges.capacity());
+  topo.edge_face_count.reserve(topo.edges.capacity());
+  for (Index v = 0; v < nv; ++v) {
+    HalfEdgeKey* first = keys.data() + offsets[v];
+    HalfEdgeKey* last = keys.data() + offsets[v + 1];
+    sort_bucket(first, last);
+    for (HalfEdgeKey* it = first; it != last; ++it) {
+      if (it == first || it->hi != (it - 1)->hi) {
+        topo.edges.push_back({v, it->hi});
+        topo.edge_faces.push_back({kInvalidIndex, kInvalidIndex});
+        topo.edge_face_count.push_back(0);
+      }
+      const Index e = static_cast<Index>(topo.edges.size() - 1);
+      const Index f = it->corner / 3;
+      topo.face_edges[f][it->corner % 3] = e;
+      Index& count = topo.edge_face_count[e];
+      if (count < 2)
+        topo.edge_faces[e][count] = f;
+      else
+        topo.extra_edge_faces.push_back({e, f});
+      ++count;
+    }
+  }
+
+  build_csr(
+      nv,
+      [&](auto emit) {
+        for (Index e = 0; e < topo.num_edges(); ++e) {
+          emit(topo.edges[e][0], e);
+          if (topo.edges[e][1] != topo.edges[e][0]) emit(topo.edges[e][1], e);
+        }
+      },
+      topo.vertex_edge_offsets, topo.vertex_edges);
+  build_csr(
+      nv,
+      [&](auto emit) {
+        for (Index f = 0; f < nf; ++f)
+          for (int k = 0; k < 3; ++k) emit(mesh.triangles[f][k], f);
+      },
+      topo.vertex_face_offsets, topo.vertex_faces);
+  return topo;
+}
+
+std::vector<std::vector<Index>> boundary_loops(const TriangleMesh& mesh, const MeshTopology& topo) {
+  // Boundary half-edges a -> b in the direction of their face, bucketed by a.
+  std::vector<Index> offsets, targets;
+  build_csr(
+      mesh.num_vertices(),
+      [&](auto emit) {
+        for (Index e = 0; e < topo.num_edges(); ++e) {
+          if (!topo.is_boundary_edge(e)) continue;
+          const Index f = topo.edge_faces[e][0];
+          const Triangle& t = mesh.triangles[f];
+          for (int k = 0; k < 3; ++k)
+            if (topo.face_edges[f][k] == e) {
+              emit(t[k], t[(k + 1) % 3]);
+              break;
+            }
+        }
+      },
+      offsets, targets);
+  std::vector<bool> used(targets.size(), false);
+  std::vector<std::vector<Index>> loops;
+  for (Index start = 0; start < mesh.num_vertices(); ++start) {
+    for (Index h = offsets[start]; h < offsets[start + 1]; ++h) {
+      if (used[h]) continue;
+      std::vector<Index> loop;
+      Index v = start, cur = h;
+      while (true) {
+        used[cur] = true;
+        loop.push_back(v);
+        v = targets[cur];
+        if (v == start) break;
+        Index next = kInvalidIndex;
+        for (Index g = offsets[v]; g < offsets[v + 1]; ++g)
+          if (!used[g]) {
+            next = g;
+            break;
+          }
+        if (next == kInvalidIndex) break;  // open chain through a non-manifold vertex
+        cur = next;
+      }
+      loops.push_back(std::move(loop));
+    }
+  }
+  return loops;
+}
+
+FaceComponents face_components(const TriangleMesh& mesh, const MeshTopology& topo) {
+  const Index nf = mesh.num_faces();
+  FaceComponents result;
+  result.component_of_face.assign(nf, kInvalidIndex);
+  std::vector<Index> stack;
+  auto visit = [&](Index g, Index c) {
+    if (g != kInvalidIndex && result.component_of_face[g] == kInvalidIndex) {
+      result.component_of_face[g] = c;
+      stack.push_back(g);
+    }
+  };
+  // Faces beyond the second on non-manifold edges, by edge.
+  std::vector<Index> extra_offsets, extra_faces;
+  build_csr(
+      topo.num_edges(),
+      [&](auto emit) {
+        for (const auto& [e, f] : topo.extra_edge_faces) emit(e, f);
+      },
+      extra_offsets, extra_faces);
+  for (Index seed = 0; seed < nf; ++seed) {
+    if (result.component_of_face[seed] != kInvalidIndex) continue;
+    const Index c = result.count++;
+    visit(seed, c);
+    while (!stack.empty()) {
+      const Index f = stack.back();
+      stack.pop_back();
+      for (int k = 0; k < 3; ++k) {
+        const Index e = topo.face_edges[f][k];
+        visit(topo.edge_faces[e][0], c);
+        visit(topo.edge_faces[e][1], c);
+        for (Index i = extra_offsets[e]; i < extra_offsets[e + 1]; ++i) visit(extra_faces[i], c);
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace rugosa
