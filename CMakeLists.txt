@@ -12,6 +12,8 @@ endif()
 option(RUGOSA_BUILD_TESTS "Build the unit tests" ON)
 option(RUGOSA_BUILD_BENCHMARKS "Build the benchmarks (Google Benchmark; OpenMesh/CGAL peers when found)" OFF)
 option(RUGOSA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+set(RUGOSA_CGAL_DATA_DIR "$ENV{HOME}/.cache/rugosa/cgal-data" CACHE PATH
+    "Where scripts/fetch-cgal-data.sh puts CGAL's demo meshes for the tests and benchmarks")
 option(RUGOSA_WERROR "Treat warnings in rugosa's own code as errors" ON)
 
 if(RUGOSA_SANITIZE)

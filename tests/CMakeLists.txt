@@ -1,1 +1,30 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+add_executable(rugosa_tests
+  test_topology.cpp
+  test_validation.cpp
+  test_io.cpp
+  test_examples.cpp
+  test_cli.cpp
+  test_cgal_data.cpp
+)
+target_link_libraries(rugosa_tests PRIVATE rugosa::rugosa GTest::gtest_main nlohmann_json::nlohmann_json
+                      rugosa_warnings)
+add_dependencies(rugosa_tests rugosa_cli)
+target_compile_definitions(rugosa_tests PRIVATE
+  RUGOSA_CLI="$<TARGET_FILE:rugosa_cli>"
+  RUGOSA_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  RUGOSA_CGAL_DATA="${RUGOSA_CGAL_DATA_DIR}")
+gtest_discover_tests(rugosa_tests DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED cgal_data)
+
+# Real meshes: CGAL's demo data from the Debian package libcgal-demo (scripts/fetch-cgal-data.sh).
+add_test(NAME fetch_cgal_data COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fetch-cgal-data.sh ${RUGOSA_CGAL_DATA_DIR})
+set_tests_properties(fetch_cgal_data PROPERTIES FIXTURES_SETUP cgal_data TIMEOUT 600)
+
+# find_package(rugosa) from an installed copy, in a consumer project built from scratch.
+add_test(NAME install_and_consume
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work -DSANITIZE=${RUGOSA_SANITIZE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(install_and_consume PROPERTIES TIMEOUT 600)

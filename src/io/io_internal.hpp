@@ -11,6 +11,16 @@
 
 namespace rugosa::io_detail {
 
+// A token from a file, quoted for a one-line message: at most 16 characters, unprintable bytes as '.'.
+inline std::string quote_token(std::string_view token) {
+  std::string s = "'";
+  for (std::size_t i = 0; i < token.size() && i < 16; ++i) {
+    const auto c = static_cast<unsigned char>(token[i]);
+    s += (c >= 32 && c < 127) ? static_cast<char>(c) : '.';
+  }
+  return s + "'";
+}
+
 // A text buffer walked by a pointer. Errors name the line, counted only when an error happens.
 class TextCursor {
  public:
@@ -103,10 +113,9 @@ class TextCursor {
   std::string describe() const {
     if (p_ >= end_) return "end of file";
     if (*p_ == '\n') return "end of line";
-    std::string s;
-    for (const char* q = p_; q < end_ && !is_space(*q) && s.size() < 16; ++q)
-      s += (static_cast<unsigned char>(*q) >= 32 && static_cast<unsigned char>(*q) < 127) ? *q : '?';
-    return "'" + s + "'";
+    const char* q = p_;
+    while (q < end_ && !is_space(*q) && q - p_ < 16) ++q;
+    return quote_token(std::string_view(p_, static_cast<std::size_t>(q - p_)));
   }
   static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
 

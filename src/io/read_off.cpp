@@ -25,8 +25,8 @@ MeshFile read_off(std::string_view bytes, const std::string& name, const ReadOpt
     if (k.starts_with("C")) k.remove_prefix(1);
     if (k.starts_with("N")) k.remove_prefix(1);
     if (k.starts_with("4") || k.starts_with("n"))
-      cur.fail_at(keyword_at, fmt::format("'{}' is not a 3-D OFF file", kw));
-    if (k != "OFF") cur.fail_at(keyword_at, fmt::format("expected the OFF keyword, found '{}'", kw.substr(0, 16)));
+      cur.fail_at(keyword_at, fmt::format("{} is not a 3-D OFF file", quote_token(kw)));
+    if (k != "OFF") cur.fail_at(keyword_at, fmt::format("expected the OFF keyword, found {}", quote_token(kw)));
     if (!cur.at_line_end('#')) {
       const char* at = cur.pos();
       if (cur.token() == "BINARY") cur.fail_at(at, "binary OFF is not supported; convert it to binary PLY");

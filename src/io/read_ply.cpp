@@ -153,7 +153,7 @@ class PlyReader {
         if (f == "ascii") encoding_ = Encoding::Ascii;
         else if (f == "binary_little_endian") encoding_ = Encoding::LittleEndian;
         else if (f == "binary_big_endian") encoding_ = Encoding::BigEndian;
-        else cur_.fail_at(at, fmt::format("unknown PLY format '{}'", f.substr(0, 32)));
+        else cur_.fail_at(at, fmt::format("unknown PLY format {}", quote_token(f)));
         have_format = true;
       } else if (key == "element") {
         Element e;
@@ -172,19 +172,19 @@ class PlyReader {
           cur_.skip_blanks();
           const std::string_view ct = cur_.token();
           const auto c = parse_type(ct);
-          if (!c || !is_integer(*c)) cur_.fail_at(at, fmt::format("bad list count type '{}'", ct.substr(0, 32)));
+          if (!c || !is_integer(*c)) cur_.fail_at(at, fmt::format("bad list count type {}", quote_token(ct)));
           p.count_type = *c;
           cur_.skip_blanks();
           t = cur_.token();
         }
         const auto ty = parse_type(t);
-        if (!ty) cur_.fail_at(at, fmt::format("unknown property type '{}'", t.substr(0, 32)));
+        if (!ty) cur_.fail_at(at, fmt::format("unknown property type {}", quote_token(t)));
         p.type = *ty;
         cur_.skip_blanks();
         p.name = std::string(cur_.token());
         elements_.back().props.push_back(std::move(p));
       } else {
-        cur_.fail_at(at, fmt::format("unknown header keyword '{}'", key.substr(0, 32)));
+        cur_.fail_at(at, fmt::format("unknown header keyword {}", quote_token(key)));
       }
       cur_.skip_line();
     }

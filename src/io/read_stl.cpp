@@ -75,7 +75,7 @@ MeshFile read_ascii(std::string_view b, const std::string& name) {
     cur.skip_space();
     const char* at = cur.pos();
     const std::string_view t = cur.token();
-    if (t != word) cur.fail_at(at, fmt::format("expected '{}', found {}", word, t.empty() ? "end of file" : "'" + std::string(t.substr(0, 16)) + "'"));
+    if (t != word) cur.fail_at(at, fmt::format("expected '{}', found {}", word, t.empty() ? "end of file" : quote_token(t)));
   };
   cur.skip_space();
   bool any_solid = false;
@@ -91,7 +91,7 @@ MeshFile read_ascii(std::string_view b, const std::string& name) {
         cur.skip_line();
         break;
       }
-      if (t != "facet") cur.fail_at(at, fmt::format("expected 'facet' or 'endsolid', found {}", t.empty() ? "end of file" : "'" + std::string(t.substr(0, 16)) + "'"));
+      if (t != "facet") cur.fail_at(at, fmt::format("expected 'facet' or 'endsolid', found {}", t.empty() ? "end of file" : quote_token(t)));
       expect("normal");
       for (int c = 0; c < 3; ++c) cur.number("a normal coordinate");
       expect("outer");

@@ -1,0 +1,158 @@
+// The command-line tool as a user meets it: exit codes, one-line messages, no partial output.
+
+#include <rugosa/io.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliResult {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("rugosa_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "out");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  CliResult run(const std::string& args) {
+    const std::string cmd = std::string("\"") + RUGOSA_CLI + "\" " + args + " > \"" + (dir_ / "stdout").string() +
+                            "\" 2> \"" + (dir_ / "stderr").string() + "\"";
+    const int status = std::system(cmd.c_str());
+    CliResult r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(dir_ / "stdout");
+    r.err = slurp(dir_ / "stderr");
+    return r;
+  }
+  fs::path dir_;
+};
+
+const fs::path kBad = fs::path(RUGOSA_TEST_DIR) / "bad";
+
+}  // namespace
+
+TEST_F(Cli, BadCorpusGivesExitTwoOneLineAndNoOutput) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"empty.off", "empty file"},
+      {"truncated.off", "line 10: face 1 lists fewer than 3 vertex indices"},
+      {"wrong_counts.off", "line 9: unexpected content after the 2 faces the header declares"},
+      {"garbage.off", "line 2: expected the vertex count (a non-negative integer), found '....A...'"},
+      {"garbage.ply", "line 3: unknown header keyword '....'"},
+      {"nan.off", "line 4: vertex 1 has a non-finite coordinate"},
+      {"index_out_of_range.off", "line 6: face 0 uses vertex 7 but there are 3 vertices"},
+      {"index_out_of_range.obj", "line 4: vertex index 9 is out of range (3 vertices in the file)"},
+      {"huge_count.off", "line 2: header declares 4000000000 vertices but only 7 bytes follow"},
+      {"huge_claim.off", "line 2: header declares 100000000 vertices but only 27 bytes follow"},
+      {"quads.off", "line 7: face has 4 vertices; rugosa needs triangles (--triangulate fan-splits convex polygons)"},
+      {"cut_short.ply", "byte 230: unexpected end of file in face 1 of 2 (binary PLY cut short)"},
+      {"wrong_size.stl", "byte 80: binary STL declares 3 triangles (234 bytes) but the file has 184 bytes"},
+      {"broken.stl", "line 7: expected 'endloop', found 'endfacet'"},
+      {"wrong_keyword.off", "line 1: expected the OFF keyword, found 'OFX'"},
+      {"nonmanifold_edge.off", "not a manifold triangle mesh: edge (0, 1) is shared by 3 faces"},
+      {"nonmanifold_vertex.off", "not a manifold triangle mesh: vertex 0 joins separate fans of faces"},
+  };
+  std::size_t checked = 0;
+  for (const auto& [file, message] : cases) {
+    const fs::path in = kBad / file;
+    ASSERT_TRUE(fs::exists(in)) << in;
+    for (const char* ext : {"ply", "off"}) {
+      const fs::path out = dir_ / "out" / (std::string("result.") + ext);
+      const CliResult r = run("convert \"" + in.string() + "\" -o \"" + out.string() + "\"");
+      EXPECT_EQ(r.code, 2) << file;
+      EXPECT_EQ(r.err, "rugosa: error: " + in.string() + ": " + message + "\n") << file;
+      EXPECT_TRUE(r.out.empty()) << file;
+      EXPECT_TRUE(fs::is_empty(dir_ / "out")) << file << ": output left behind";
+    }
+    ++checked;
+  }
+  // Every file of the corpus is listed above.
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(kBad)) files += e.path().filename() != "README.md";
+  EXPECT_EQ(files, checked);
+}
+
+TEST_F(Cli, InfoStillDescribesNonManifoldMeshes) {
+  const CliResult r = run("info --json \"" + (kBad / "nonmanifold_edge.off").string() + "\"");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["manifold"], false);
+  EXPECT_EQ(j["problems"]["nonmanifold_edges"], 1);
+  EXPECT_EQ(j["faces"], 3);
+}
+
+TEST_F(Cli, ExampleThenInfoJson) {
+  const fs::path mesh = dir_ / "torus.ply";
+  CliResult r = run("example torus --levels 2 --seed 4 -o \"" + mesh.string() + "\"");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto truth = rugosa::read_labels(dir_ / "torus.truth.seg");
+  EXPECT_EQ(truth.size(), 64u * 16u);
+  r = run("info --json \"" + mesh.string() + "\"");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["vertices"], 32 * 16);
+  EXPECT_EQ(j["faces"], 64 * 16);
+  EXPECT_EQ(j["edges"], 96 * 16);  // E = V + F on a torus (genus 1)
+  EXPECT_EQ(j["components"], 1);
+  EXPECT_EQ(j["boundary_loops"], 0);
+  EXPECT_EQ(j["genus"], 1);
+  EXPECT_EQ(j["manifold"], true);
+  EXPECT_GT(j["mean_edge_length"].get<double>(), 0.0);
+  EXPECT_EQ(j["bbox"]["min"].size(), 3u);
+}
+
+TEST_F(Cli, ConvertRoundTripThroughAllFormats) {
+  const fs::path a = dir_ / "a.off";
+  ASSERT_EQ(run("example patch --levels 3 -o \"" + a.string() + "\"").code, 0);
+  const std::string chain[] = {"b.ply", "c.obj", "d.stl", "e.off"};
+  fs::path prev = a;
+  for (const std::string& next : chain) {
+    const CliResult r = run("convert \"" + prev.string() + "\" -o \"" + (dir_ / next).string() + "\"");
+    ASSERT_EQ(r.code, 0) << next << ": " << r.err;
+    prev = dir_ / next;
+  }
+  const auto first = rugosa::read_mesh(a).mesh, last = rugosa::read_mesh(prev).mesh;
+  ASSERT_EQ(first.num_faces(), last.num_faces());
+  ASSERT_EQ(first.num_vertices(), last.num_vertices());
+  for (rugosa::Index f = 0; f < first.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const auto& p = first.positions[first.triangles[f][k]];
+      const auto& q = last.positions[last.triangles[f][k]];
+      EXPECT_LE((p - q).norm(), 1e-6 * std::max(1.0, p.norm()));
+    }
+}
+
+TEST_F(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+  EXPECT_EQ(run("example cube -o x.ply").code, 2);
+  EXPECT_EQ(run("example sphere --levels 11 -o x.ply").code, 2);
+  const CliResult r = run("info \"" + (dir_ / "missing.off").string() + "\"");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "rugosa: error: " + (dir_ / "missing.off").string() + ": cannot open: No such file or directory\n");
+  const CliResult w = run("example sphere --levels 1 -o \"" + (dir_ / "no" / "such" / "dir.ply").string() + "\"");
+  EXPECT_EQ(w.code, 2);
+  EXPECT_NE(w.err.find("cannot create"), std::string::npos) << w.err;
+  EXPECT_EQ(run("--help").code, 0);
+}

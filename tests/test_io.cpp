@@ -1,0 +1,252 @@
+#include "test_helpers.hpp"
+
+#include <rugosa/errors.hpp>
+#include <rugosa/examples.hpp>
+#include <rugosa/io.hpp>
+
+#include <bit>
+#include <cstring>
+#include <gtest/gtest.h>
+
+using namespace rugosa;
+
+namespace {
+
+MeshFile parse(const std::string& bytes, MeshFormat f, bool triangulate = false) {
+  return read_mesh_from_memory(bytes, "mem", {.format = f, .triangulate = triangulate});
+}
+
+std::string error_of(const std::string& bytes, MeshFormat f, bool triangulate = false) {
+  try {
+    parse(bytes, f, triangulate);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// A mesh whose coordinates need all 17 significant digits.
+TriangleMesh awkward_mesh() {
+  TriangleMesh m = make_example(ExampleShape::Sphere, {.levels = 2, .seed = 7}).mesh;
+  m.positions[0] = Vec3(0.1, 1.0 / 3.0, -2.0e-300);
+  m.positions[1] = Vec3(1e22, 5e-324, 123456789.123456789);
+  return m;
+}
+
+void expect_same(const TriangleMesh& a, const TriangleMesh& b) {
+  ASSERT_EQ(a.num_vertices(), b.num_vertices());
+  ASSERT_EQ(a.num_faces(), b.num_faces());
+  for (Index v = 0; v < a.num_vertices(); ++v) EXPECT_EQ(a.positions[v], b.positions[v]) << "vertex " << v;
+  EXPECT_EQ(a.triangles, b.triangles);
+}
+
+}  // namespace
+
+TEST(IoRoundTrip, TextFormatsAndDoublePlyAreBitExact) {
+  const TriangleMesh m = awkward_mesh();
+  for (MeshFormat f : {MeshFormat::Off, MeshFormat::Obj, MeshFormat::Ply}) {
+    expect_same(m, parse(encode_mesh(m, f), f).mesh);
+  }
+  WriteOptions ascii;
+  ascii.binary = false;
+  expect_same(m, parse(encode_mesh(m, MeshFormat::Ply, {}, ascii), MeshFormat::Ply).mesh);
+  EXPECT_EQ(parse(encode_mesh(m, MeshFormat::Ply), MeshFormat::Ply).precision, Precision::Float64);
+}
+
+TEST(IoRoundTrip, FloatPlyAndStlKeepFloatPrecision) {
+  const TriangleMesh m = make_example(ExampleShape::Torus, {.levels = 1}).mesh;
+  WriteOptions single;
+  single.precision = Precision::Float32;
+  const MeshFile ply = parse(encode_mesh(m, MeshFormat::Ply, {}, single), MeshFormat::Ply);
+  EXPECT_EQ(ply.precision, Precision::Float32);
+  const MeshFile stl = parse(encode_mesh(m, MeshFormat::Stl), MeshFormat::Stl);
+  EXPECT_EQ(stl.precision, Precision::Float32);
+  for (const MeshFile* f : {&ply, &stl}) {
+    ASSERT_EQ(f->mesh.num_vertices(), m.num_vertices());  // STL corners welded back to shared vertices
+    ASSERT_EQ(f->mesh.num_faces(), m.num_faces());
+  }
+  for (Index v = 0; v < m.num_vertices(); ++v)
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(ply.mesh.positions[v][c], double(float(m.positions[v][c])));
+  // STL renumbers vertices in order of first use; faces keep their order and corners.
+  for (Index f = 0; f < m.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(stl.mesh.positions[stl.mesh.triangles[f][k]], ply.mesh.positions[m.triangles[f][k]]);
+  WriteOptions ascii;
+  ascii.binary = false;
+  const MeshFile stl_text = parse(encode_mesh(m, MeshFormat::Stl, {}, ascii), MeshFormat::Stl);
+  EXPECT_EQ(stl_text.mesh.num_vertices(), m.num_vertices());
+  EXPECT_EQ(stl_text.mesh.num_faces(), m.num_faces());
+}
+
+TEST(IoRoundTrip, AttributesAreWrittenAndSkippedOnRead) {
+  const TriangleMesh m = test::tetrahedron();
+  MeshAttributes a;
+  a.vertex_colors = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {9, 9, 9}};
+  a.face_colors = {{1, 2, 3}, {4, 5, 6}, {7, 8, 9}, {10, 11, 12}};
+  a.vertex_scalars = {{"norm", {0.5, 1.5, 2.5, 3.5}}};
+  a.face_integers = {{"label", {0, 1, 1, 2}}};
+  a.face_scalars = {{"quality", {0.1, 0.2, 0.3, 0.4}}};
+  for (MeshFormat f : {MeshFormat::Off, MeshFormat::Obj, MeshFormat::Ply}) expect_same(m, parse(encode_mesh(m, f, a), f).mesh);
+  WriteOptions ascii;
+  ascii.binary = false;
+  const std::string text = encode_mesh(m, MeshFormat::Ply, a, ascii);
+  EXPECT_NE(text.find("property float norm\n"), std::string::npos);
+  EXPECT_NE(text.find("property int label\n"), std::string::npos);
+  EXPECT_NE(text.find("\n3 0 1 2 1 2 3 0 0.1\n"), std::string::npos);
+  a.face_colors.pop_back();
+  EXPECT_THROW(encode_mesh(m, MeshFormat::Ply, a), InvalidArgument);
+}
+
+TEST(OffReader, VariantsCommentsAndColours) {
+  const std::string coff =
+      "# a comment\nCOFF 4 2 0 # counts on the keyword line\n"
+      "0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n1 1 0 0 0 255 255\n0 1 0 1 1 1 1\n"
+      "# faces\n3 0 1 2 200 10 10\n3 0 2 3\n";
+  const MeshFile f = parse(coff, MeshFormat::Off);
+  EXPECT_EQ(f.mesh.num_vertices(), 4u);
+  EXPECT_EQ(f.mesh.triangles, (std::vector<Triangle>{{0, 1, 2}, {0, 2, 3}}));
+  EXPECT_EQ(f.mesh.positions[2], Vec3(1, 1, 0));
+  for (const char* kw : {"NOFF", "STOFF", "CNOFF", "STCNOFF", "OFF"}) {
+    const std::string s = std::string(kw) + "\n3 1 0\n0 0 0 9 9 9\n1 0 0 9 9 9\n0 1 0 9 9 9\n3 0 1 2\n";
+    EXPECT_EQ(parse(s, MeshFormat::Off).mesh.num_faces(), 1u) << kw;
+  }
+  EXPECT_EQ(parse("3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", MeshFormat::Off).mesh.num_faces(), 1u);  // no keyword
+}
+
+TEST(OffReader, QuadsAreRejectedOrFanSplit) {
+  const std::string quad = "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
+  EXPECT_EQ(error_of(quad, MeshFormat::Off),
+            "mem: line 7: face has 4 vertices; rugosa needs triangles (--triangulate fan-splits convex polygons)");
+  const MeshFile f = parse(quad, MeshFormat::Off, true);
+  EXPECT_EQ(f.mesh.triangles, (std::vector<Triangle>{{0, 1, 2}, {0, 2, 3}}));
+  EXPECT_EQ(f.polygons_split, 1u);
+  const std::string concave = "OFF\n4 1 0\n0 0 0\n2 0 0\n0.5 0.5 0\n0 2 0\n4 0 1 2 3\n";
+  EXPECT_EQ(error_of(concave, MeshFormat::Off, true),
+            "mem: line 7: polygon with 4 vertices is not convex; cannot fan-split it");
+}
+
+TEST(OffReader, HugeHeaderFailsBeforeAllocating) {
+  EXPECT_EQ(error_of("OFF\n4000000000 1 0\n0 0 0\n", MeshFormat::Off),
+            "mem: line 2: header declares 4000000000 vertices but only 7 bytes follow");
+  EXPECT_EQ(error_of("OFF\n5000000000 1 0\n0 0 0\n", MeshFormat::Off),
+            "mem: line 2: 5000000000 vertices exceed the 32-bit limit of rugosa");
+  EXPECT_EQ(error_of("OFF\n400000000 1 0\n0 0 0\n", MeshFormat::Off),
+            "mem: line 2: header declares 400000000 vertices but only 7 bytes follow");
+}
+
+TEST(ObjReader, CornerFormsNegativeIndicesAndOtherStatements) {
+  const std::string obj =
+      "mtllib x.mtl\no thing\nv 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvn 0 0 1\nv 0 1 0\ng group\ns off\n"
+      "usemtl m\nf 1/1/1 2/1/1 3/1/1\nf -4//1 -2//1 -1//1\nf 1/1 3/1 4/1\nl 1 2\n";
+  const MeshFile f = parse(obj, MeshFormat::Obj);
+  EXPECT_EQ(f.mesh.num_vertices(), 4u);
+  EXPECT_EQ(f.mesh.triangles, (std::vector<Triangle>{{0, 1, 2}, {0, 2, 3}, {0, 2, 3}}));
+  EXPECT_EQ(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", MeshFormat::Obj),
+            "mem: line 4: vertex index 4 is out of range (3 vertices in the file)");
+  EXPECT_EQ(error_of("v 0 0 0\nf 0 1 2\n", MeshFormat::Obj),
+            "mem: line 2: vertex index 0 is out of range (1 vertices so far)");
+}
+
+namespace {
+template <typename T>
+void put_be(std::string& s, T v) {
+  char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  std::reverse(b, b + sizeof(T));
+  s.append(b, sizeof(T));
+}
+template <typename T>
+void put_le(std::string& s, T v) {
+  char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  s.append(b, sizeof(T));
+}
+}  // namespace
+
+TEST(PlyReader, BigEndianShortCoordinatesUshortIndicesAndExtraElements) {
+  std::string s =
+      "ply\nformat binary_big_endian 1.0\ncomment made in a test\nelement vertex 3\nproperty short x\n"
+      "property uchar flag\nproperty short y\nproperty short z\nelement face 1\nproperty uchar nx\n"
+      "property list ushort ushort vertex_indices\nproperty list uchar float texcoord\nelement edge 1\n"
+      "property int a\nproperty int b\nend_header\n";
+  for (std::int16_t i = 0; i < 3; ++i) {
+    put_be<std::int16_t>(s, std::int16_t(i == 1 ? 10 : 0));
+    s += '\7';
+    put_be<std::int16_t>(s, std::int16_t(i == 2 ? -20 : 0));
+    put_be<std::int16_t>(s, std::int16_t(3));
+  }
+  s += '\0';
+  put_be<std::uint16_t>(s, 3);
+  for (std::uint16_t v : {0, 1, 2}) put_be<std::uint16_t>(s, v);
+  s += '\2';
+  put_be<float>(s, 0.5f);
+  put_be<float>(s, 0.25f);
+  put_be<std::int32_t>(s, 0);
+  put_be<std::int32_t>(s, 1);
+  const MeshFile f = parse(s, MeshFormat::Ply);
+  EXPECT_EQ(f.precision, Precision::Float64);
+  EXPECT_EQ(f.mesh.positions, (std::vector<Vec3>{{0, 0, 3}, {10, 0, 3}, {0, -20, 3}}));
+  EXPECT_EQ(f.mesh.triangles, (std::vector<Triangle>{{0, 1, 2}}));
+}
+
+TEST(PlyReader, LittleEndianDoublesAndIntCounts) {
+  std::string s =
+      "ply\r\nformat binary_little_endian 1.0\r\nelement vertex 3\r\nproperty double x\r\nproperty double y\r\n"
+      "property double z\r\nelement face 1\r\nproperty list int uint vertex_index\r\nend_header\r\n";
+  for (double v : {0.1, 0.2, 0.3, 1.0, 0.0, 0.0, 0.0, 1.0, 1e-300}) put_le(s, v);
+  put_le<std::int32_t>(s, 3);
+  for (std::uint32_t v : {2u, 1u, 0u}) put_le(s, v);
+  const MeshFile f = parse(s, MeshFormat::Ply);
+  EXPECT_EQ(f.mesh.positions[0], Vec3(0.1, 0.2, 0.3));
+  EXPECT_EQ(f.mesh.positions[2].z(), 1e-300);
+  EXPECT_EQ(f.mesh.triangles, (std::vector<Triangle>{{2, 1, 0}}));
+}
+
+TEST(PlyReader, AsciiAndErrors) {
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                           "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const MeshFile f = parse(head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", MeshFormat::Ply);
+  EXPECT_EQ(f.precision, Precision::Float32);
+  EXPECT_EQ(f.mesh.num_faces(), 1u);
+  EXPECT_EQ(error_of(head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", MeshFormat::Ply),
+            "mem: line 13: face uses vertex 3 but there are 3 vertices");
+  EXPECT_EQ(error_of(head + "0 0 0\n1 0 0\n", MeshFormat::Ply),
+            "mem: line 3: header declares 3 vertex records but only 12 bytes follow");
+  EXPECT_EQ(error_of("ply\nformat ascii 1.0\nelement vertex 1\nproperty float w\nend_header\n1\n", MeshFormat::Ply),
+            "mem: line 3: vertex element without x, y, z");
+  EXPECT_EQ(error_of("ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                     "property float z\nend_header\n0123456789ab",
+                     MeshFormat::Ply),
+            "mem: line 3: header declares 2 vertex records but only 12 bytes follow");
+}
+
+TEST(StlReader, WeldsCornersOfACube) {
+  // An ASCII STL of a cube: 12 triangles, 36 corners, 8 distinct points.
+  const Vec3 c[8] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  const int tri[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
+                          {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
+  TriangleMesh cube;
+  cube.positions.assign(c, c + 8);
+  for (const auto& t : tri) cube.triangles.push_back({Index(t[0]), Index(t[1]), Index(t[2])});
+  cube.positions[0] = Vec3(-0.0, 0, 0);  // -0 welds with +0
+  WriteOptions ascii;
+  ascii.binary = false;
+  for (const std::string& bytes : {encode_mesh(cube, MeshFormat::Stl, {}, ascii), encode_mesh(cube, MeshFormat::Stl)}) {
+    const MeshFile f = parse(bytes, MeshFormat::Stl);
+    EXPECT_EQ(f.mesh.num_vertices(), 8u);
+    EXPECT_EQ(f.mesh.num_faces(), 12u);
+  }
+  std::string cut = encode_mesh(cube, MeshFormat::Stl);
+  cut.resize(cut.size() - 10);
+  EXPECT_EQ(error_of(cut, MeshFormat::Stl),
+            "mem: byte 80: binary STL declares 12 triangles (684 bytes) but the file has 674 bytes");
+}
+
+TEST(Labels, WriteAndReadBack) {
+  const auto dir = std::filesystem::temp_directory_path() / "rugosa_labels_test";
+  std::filesystem::create_directories(dir);
+  const std::vector<std::int32_t> labels = {0, 3, -1, 2147483647};
+  write_labels(dir / "a.seg", labels);
+  EXPECT_EQ(read_labels(dir / "a.seg"), labels);
+  std::filesystem::remove_all(dir);
+}

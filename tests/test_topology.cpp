@@ -1,0 +1,93 @@
+#include "test_helpers.hpp"
+
+#include <rugosa/examples.hpp>
+#include <rugosa/subdivision.hpp>
+#include <rugosa/topology.hpp>
+
+#include <gtest/gtest.h>
+
+using namespace rugosa;
+
+TEST(Topology, TetrahedronCounts) {
+  const TriangleMesh m = test::tetrahedron();
+  const MeshTopology t = build_topology(m);
+  EXPECT_EQ(t.num_edges(), 6u);  // every pair of the 4 vertices
+  for (Index e = 0; e < t.num_edges(); ++e) {
+    EXPECT_EQ(t.edge_face_count[e], 2u);
+    EXPECT_LT(t.edges[e][0], t.edges[e][1]);
+  }
+  for (Index v = 0; v < 4; ++v) {
+    EXPECT_EQ(t.valence(v), 3u);
+    EXPECT_EQ(t.faces_of(v).size(), 3u);
+  }
+  EXPECT_TRUE(boundary_loops(m, t).empty());
+  EXPECT_EQ(face_components(m, t).count, 1u);
+}
+
+TEST(Topology, FaceEdgesMatchTriangles) {
+  const TriangleMesh m = make_example(ExampleShape::Torus, {.levels = 1}).mesh;
+  const MeshTopology t = build_topology(m);
+  for (Index f = 0; f < m.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const auto& e = t.edges[t.face_edges[f][k]];
+      const Index a = m.triangles[f][k], b = m.triangles[f][(k + 1) % 3];
+      EXPECT_EQ(e[0], std::min(a, b));
+      EXPECT_EQ(e[1], std::max(a, b));
+      const Index g = t.neighbor_face(f, k);
+      ASSERT_NE(g, kInvalidIndex);  // closed
+      EXPECT_NE(g, f);
+    }
+}
+
+TEST(Topology, TriangleHasOneBoundaryLoopInFaceOrder) {
+  const TriangleMesh m = test::triangle();
+  const MeshTopology t = build_topology(m);
+  EXPECT_EQ(t.num_edges(), 3u);
+  const auto loops = boundary_loops(m, t);
+  ASSERT_EQ(loops.size(), 1u);
+  EXPECT_EQ(loops[0], (std::vector<Index>{0, 1, 2}));
+  EXPECT_EQ(t.neighbor_face(0, 0), kInvalidIndex);
+}
+
+TEST(Topology, TwoSeparateTrianglesAreTwoComponents) {
+  TriangleMesh m = test::triangle();
+  m.positions.push_back({5, 0, 0});
+  m.positions.push_back({6, 0, 0});
+  m.positions.push_back({5, 1, 0});
+  m.triangles.push_back({3, 4, 5});
+  const MeshTopology t = build_topology(m);
+  const FaceComponents c = face_components(m, t);
+  EXPECT_EQ(c.count, 2u);
+  EXPECT_EQ(c.component_of_face, (std::vector<Index>{0, 1}));
+  EXPECT_EQ(boundary_loops(m, t).size(), 2u);
+}
+
+TEST(Topology, NonManifoldEdgeKeepsAllFaces) {
+  TriangleMesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
+  m.triangles = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};  // edge (0, 1) has three faces
+  const MeshTopology t = build_topology(m);
+  Index shared = kInvalidIndex;
+  for (Index e = 0; e < t.num_edges(); ++e)
+    if (t.edges[e] == std::array<Index, 2>{0, 1}) shared = e;
+  ASSERT_NE(shared, kInvalidIndex);
+  EXPECT_EQ(t.edge_face_count[shared], 3u);
+  ASSERT_EQ(t.extra_edge_faces.size(), 1u);
+  EXPECT_EQ(face_components(m, t).count, 1u);
+}
+
+TEST(Subdivision, OneToFourCountsAndEuler) {
+  // One 1-to-4 step: F' = 4F, V' = V + E, E' = 2E + 3F.
+  TriangleMesh m = test::tetrahedron();
+  for (int level = 0; level < 4; ++level) {
+    const MeshTopology t = build_topology(m);
+    const TriangleMesh fine = subdivide_midpoint(m);
+    const MeshTopology tf = build_topology(fine);
+    EXPECT_EQ(fine.num_faces(), 4 * m.num_faces());
+    EXPECT_EQ(fine.num_vertices(), m.num_vertices() + t.num_edges());
+    EXPECT_EQ(tf.num_edges(), 2 * t.num_edges() + 3 * m.num_faces());
+    // Odd vertices are regular (valence 6 on a closed mesh).
+    for (Index v = m.num_vertices(); v < fine.num_vertices(); ++v) EXPECT_EQ(tf.valence(v), 6u);
+    m = fine;
+  }
+}
