@@ -11,11 +11,13 @@ add_library(rugosa
   io/read_ply.cpp
   io/read_stl.cpp
   io/write_formats.cpp
+  platform.cpp
 )
 add_library(rugosa::rugosa ALIAS rugosa)
 target_include_directories(rugosa
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(rugosa PUBLIC cxx_std_20)
-target_link_libraries(rugosa PUBLIC Eigen3::Eigen PRIVATE fmt::fmt $<BUILD_INTERFACE:rugosa_warnings>)
+find_package(Threads REQUIRED)
+target_link_libraries(rugosa PUBLIC Eigen3::Eigen Threads::Threads PRIVATE fmt::fmt $<BUILD_INTERFACE:rugosa_warnings>)
 set_target_properties(rugosa PROPERTIES POSITION_INDEPENDENT_CODE ON)

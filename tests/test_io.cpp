@@ -250,3 +250,18 @@ TEST(Labels, WriteAndReadBack) {
   EXPECT_EQ(read_labels(dir / "a.seg"), labels);
   std::filesystem::remove_all(dir);
 }
+
+TEST(OffReader, LargeFilesParsedInTwoHalvesMatchAndReportTheRightLine) {
+  // 81,920 faces and 40,962 vertices: above the threshold for the two-thread parse of faces.
+  const TriangleMesh m = make_example(ExampleShape::Sphere, {.levels = 6}).mesh;
+  ASSERT_GE(m.num_faces(), 1u << 16);
+  std::string off = encode_mesh(m, MeshFormat::Off);
+  expect_same(m, parse(off, MeshFormat::Off).mesh);
+  // Break the last face: line = 2 header lines + #V vertex lines + #F face lines.
+  const std::size_t last_line_start = off.rfind('\n', off.size() - 2) + 1;
+  off.replace(last_line_start, off.size() - last_line_start, "3 0 1 99999999\n");
+  EXPECT_EQ(error_of(off, MeshFormat::Off),
+            "mem: line " + std::to_string(2 + m.num_vertices() + m.num_faces()) + ": face " +
+                std::to_string(m.num_faces() - 1) + " uses vertex 99999999 but there are " +
+                std::to_string(m.num_vertices()) + " vertices");
+}

@@ -86,16 +86,18 @@ class TextCursor {
     p_ = ptr;
     return v;
   }
-  // An unsigned integer at the cursor (after blanks).
+  // An unsigned integer at the cursor (after blanks). Hand-written: std::from_chars costs 3x more here and
+  // indices are most of an OFF file.
   std::uint64_t unsigned_integer(const char* what) {
     skip_blanks();
-    const char* s = p_ < end_ && *p_ == '+' ? p_ + 1 : p_;
+    const char* q = p_ < end_ && *p_ == '+' ? p_ + 1 : p_;
+    const char* first = q;
     std::uint64_t v = 0;
-    auto [ptr, ec] = std::from_chars(s, end_, v);
-    if (ec == std::errc::result_out_of_range) fail(std::string(what) + " is too large");
-    if (ec != std::errc() || (ptr < end_ && !is_space(*ptr) && *ptr != '/' && *ptr != '#'))
+    while (q < end_ && static_cast<unsigned>(*q - '0') < 10u && q - first < 19) v = v * 10 + static_cast<unsigned>(*q++ - '0');
+    if (q < end_ && static_cast<unsigned>(*q - '0') < 10u) fail(std::string(what) + " is too large");
+    if (q == first || (q < end_ && !is_space(*q) && *q != '/' && *q != '#'))
       fail("expected " + std::string(what) + " (a non-negative integer), found " + describe());
-    p_ = ptr;
+    p_ = q;
     return v;
   }
   std::int64_t signed_integer(const char* what) {

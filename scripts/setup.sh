@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs what rugosa needs from Debian 12 (only what is missing) and builds it.
+# Usage: scripts/setup.sh [--build-dir DIR] [--sanitize] [--bench] [--no-tests]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build_dir=build
+sanitize=OFF
+bench=OFF
+tests=ON
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --build-dir) build_dir=$2; shift 2 ;;
+    --sanitize) sanitize=ON; shift ;;
+    --bench) bench=ON; shift ;;
+    --no-tests) tests=OFF; shift ;;
+    *) echo "setup.sh: unknown option $1" >&2; exit 2 ;;
+  esac
+done
+
+packages=(g++ cmake make libeigen3-dev libfmt-dev libcli11-dev nlohmann-json3-dev)
+[ "$tests" = ON ] && packages+=(libgtest-dev)
+[ "$bench" = ON ] && packages+=(libbenchmark-dev libopenmesh-dev libcgal-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo=sudo
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+build_type=Release
+[ "$sanitize" = ON ] && build_type=RelWithDebInfo
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=$build_type -DRUGOSA_SANITIZE=$sanitize \
+  -DRUGOSA_BUILD_TESTS=$tests -DRUGOSA_BUILD_BENCHMARKS=$bench > "$build_dir.configure.log" 2>&1 ||
+  { cat "$build_dir.configure.log" >&2; exit 1; }
+cmake --build "$build_dir" -j"$(nproc)"
