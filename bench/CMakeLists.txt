@@ -1,13 +1,13 @@
 # Benchmarks: never run as tests. Peers (OpenMesh, CGAL) are benchmark-only dependencies.
 find_package(benchmark REQUIRED)
-find_package(OpenMesh QUIET)
+find_package(OpenMesh CONFIG QUIET)
 
 add_library(rugosa_bench_support STATIC bench_support.cpp)
 target_link_libraries(rugosa_bench_support PUBLIC rugosa::rugosa benchmark::benchmark rugosa_warnings)
 
 add_executable(bench_io bench_io.cpp)
 target_link_libraries(bench_io PRIVATE rugosa_bench_support)
-if(OpenMesh_FOUND)
+if(TARGET OpenMeshCore)
   target_link_libraries(bench_io PRIVATE OpenMeshCore)
   target_compile_definitions(bench_io PRIVATE RUGOSA_HAVE_OPENMESH=1 _USE_MATH_DEFINES)
 else()

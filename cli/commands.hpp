@@ -9,5 +9,6 @@ void add_info_command(CLI::App& app);
 void add_check_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_example_command(CLI::App& app);
+void add_coarsen_command(CLI::App& app);
 
 }  // namespace rugosa::cli

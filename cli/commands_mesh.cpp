@@ -2,12 +2,15 @@
 
 #include "commands.hpp"
 
+#include <rugosa/errors.hpp>
 #include <rugosa/examples.hpp>
+#include <rugosa/hierarchy.hpp>
 #include <rugosa/io.hpp>
 #include <rugosa/topology.hpp>
 #include <rugosa/validation.hpp>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -36,6 +39,7 @@ struct InfoSettings {
   std::string mesh;
   bool json = false;
   bool triangulate = false;
+  int max_levels = -1;
 };
 
 void run_info(const InfoSettings& s) {
@@ -71,6 +75,23 @@ void run_info(const InfoSettings& s) {
                    {"isolated_vertices", r.isolated_vertices},
                    {"first", r.first_problem}};
   if (file.polygons_split > 0) j["polygons_split"] = file.polygons_split;
+  SubdivisionHierarchy h;
+  if (r.manifold()) {
+    h = recover_hierarchy(mesh, {.max_levels = s.max_levels});
+    j["subdivision_levels"] = h.depth();
+    nlohmann::ordered_json levels = nlohmann::ordered_json::array();
+    for (int l = 0; l <= h.depth(); ++l)
+      levels.push_back({{"level", l},
+                        {"vertices", h.levels[l].num_vertices},
+                        {"edges", h.levels[l].edges.size()},
+                        {"faces", h.levels[l].triangles.size()}});
+    j["levels"] = levels;
+    j["component_levels"] = h.component_levels;
+    j["hierarchy_stop"] = h.stop_reason;
+  } else {
+    j["subdivision_levels"] = 0;
+    j["hierarchy_stop"] = "not a manifold mesh";
+  }
   if (s.json) {
     std::cout << j.dump(2) << "\n";
     return;
@@ -86,6 +107,18 @@ void run_info(const InfoSettings& s) {
     fmt::print("  bounding box    ({:.6g}, {:.6g}, {:.6g}) to ({:.6g}, {:.6g}, {:.6g}), diagonal {:.6g}\n",
                box.min.x(), box.min.y(), box.min.z(), box.max.x(), box.max.y(), box.max.z(), box.diagonal());
   fmt::print("  mean edge       {:.6g}\n", mel);
+  if (!r.manifold()) {
+    fmt::print("  subdivision levels 0 (not a manifold mesh)\n");
+  } else if (h.depth() == 0) {
+    fmt::print("  subdivision levels 0: {}\n    not semi-regular: remesh it with a semi-regular remesher first\n",
+               h.stop_reason);
+  } else {
+    fmt::print("  subdivision levels {}{}\n", h.depth(), h.stop_reason.empty() ? "" : " (" + h.stop_reason + ")");
+    for (int l = 0; l <= h.depth(); ++l)
+      fmt::print("    level {}: {} vertices, {} edges, {} faces\n", l, h.levels[l].num_vertices,
+                 h.levels[l].edges.size(), h.levels[l].triangles.size());
+  }
+  if (h.component_levels.size() > 1) fmt::print("  levels of each component {}\n", fmt::join(h.component_levels, ", "));
   if (r.isolated_vertices) fmt::print("  isolated vertices {}\n", r.isolated_vertices);
   if (r.zero_area_faces) fmt::print("  zero-area faces {}\n", r.zero_area_faces);
   if (r.inconsistent_orientation_edges)
@@ -121,7 +154,36 @@ void run_example(const ExampleSettings& s) {
              ex.mesh.num_faces(), ex.levels, truth.string());
 }
 
+struct CoarsenSettings {
+  std::string input, output;
+  int level = 0;
+};
+
+void run_coarsen(const CoarsenSettings& s) {
+  const MeshFile file = read_mesh(s.input);
+  require_manifold(file.mesh, s.input);
+  const SubdivisionHierarchy h = recover_hierarchy(file.mesh);
+  if (h.depth() == 0) throw MeshError(s.input + ": 0 subdivision levels: " + h.stop_reason);
+  if (s.level > h.depth())
+    throw InvalidArgument(fmt::format("{}: --level {} but the mesh has levels 0 to {}", s.input, s.level, h.depth()));
+  const TriangleMesh m = level_mesh(h, file.mesh, s.level);
+  WriteOptions w;
+  w.precision = file.precision;
+  write_mesh(s.output, m, {}, w);
+  fmt::print("wrote {}: level {} of {}, {} vertices, {} faces\n", s.output, s.level, h.depth(), m.num_vertices(),
+             m.num_faces());
+}
+
 }  // namespace
+
+void add_coarsen_command(CLI::App& app) {
+  auto s = std::make_shared<CoarsenSettings>();
+  CLI::App* cmd = app.add_subcommand("coarsen", "Write the approximation M^j of a semi-regular mesh");
+  cmd->add_option("mesh", s->input, "Semi-regular mesh file")->required();
+  cmd->add_option("--level", s->level, "Level j (0 = base mesh)")->required()->check(CLI::NonNegativeNumber);
+  cmd->add_option("-o,--output", s->output, "Output mesh")->required();
+  cmd->callback([s] { run_coarsen(*s); });
+}
 
 void add_info_command(CLI::App& app) {
   auto s = std::make_shared<InfoSettings>();
@@ -129,6 +191,7 @@ void add_info_command(CLI::App& app) {
   cmd->add_option("mesh", s->mesh, "Mesh file (.off .obj .ply .stl)")->required();
   cmd->add_flag("--json", s->json, "Print one JSON object on stdout");
   cmd->add_flag("--triangulate", s->triangulate, "Fan-split convex polygons instead of rejecting them");
+  cmd->add_option("--levels", s->max_levels, "Recover at most this many subdivision levels")->check(CLI::NonNegativeNumber);
   cmd->callback([s] { run_info(*s); });
 }
 

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   rugosa::cli::add_check_command(app);
   rugosa::cli::add_convert_command(app);
   rugosa::cli::add_example_command(app);
+  rugosa::cli::add_coarsen_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

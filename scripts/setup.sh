@@ -18,7 +18,7 @@ while [ $# -gt 0 ]; do
 done
 
 packages=(g++ cmake make libeigen3-dev libfmt-dev libcli11-dev nlohmann-json3-dev)
-[ "$tests" = ON ] && packages+=(libgtest-dev)
+[ "$tests" = ON ] && packages+=(libgtest-dev libcgal-dev libopenmesh-dev)
 [ "$bench" = ON ] && packages+=(libbenchmark-dev libopenmesh-dev libcgal-dev)
 missing=()
 for p in "${packages[@]}"; do

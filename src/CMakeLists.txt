@@ -4,6 +4,7 @@ add_library(rugosa
   topology.cpp
   validation.cpp
   subdivision.cpp
+  hierarchy.cpp
   examples.cpp
   io/io.cpp
   io/read_off.cpp

@@ -7,12 +7,16 @@
 namespace rugosa {
 
 SubdivisionStep subdivide_1to4(const TriangleMesh& coarse, const MeshTopology& topology) {
+  return subdivide_1to4(coarse.triangles, coarse.num_vertices(), topology);
+}
+
+SubdivisionStep subdivide_1to4(std::span<const Triangle> triangles, Index num_vertices, const MeshTopology& topology) {
   SubdivisionStep step;
-  step.num_even = coarse.num_vertices();
+  step.num_even = num_vertices;
   step.num_odd = topology.num_edges();
-  step.triangles.reserve(std::size_t{4} * coarse.num_faces());
-  for (Index f = 0; f < coarse.num_faces(); ++f) {
-    const Triangle& t = coarse.triangles[f];
+  step.triangles.reserve(std::size_t{4} * triangles.size());
+  for (Index f = 0; f < triangles.size(); ++f) {
+    const Triangle& t = triangles[f];
     // m[k] is the odd vertex on edge k = (t[k], t[k+1]).
     const Index m0 = step.num_even + topology.face_edges[f][0];
     const Index m1 = step.num_even + topology.face_edges[f][1];

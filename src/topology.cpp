@@ -44,13 +44,14 @@ void build_csr(Index num_owners, ForEach for_each, std::vector<Index>& offsets, 
 
 }  // namespace
 
-MeshTopology build_topology(const TriangleMesh& mesh) {
-  const Index nv = mesh.num_vertices();
-  const Index nf = mesh.num_faces();
+MeshTopology build_topology(const TriangleMesh& mesh) { return build_topology(mesh.triangles, mesh.num_vertices()); }
+
+MeshTopology build_topology(std::span<const Triangle> triangles, Index nv) {
+  const Index nf = static_cast<Index>(triangles.size());
   MeshTopology topo;
 
   std::vector<Index> offsets(std::size_t{nv} + 1, 0);
-  for (const Triangle& t : mesh.triangles)
+  for (const Triangle& t : triangles)
     for (int k = 0; k < 3; ++k) {
       assert(t[k] < nv);
       ++offsets[std::min(t[k], t[(k + 1) % 3]) + 1];
@@ -61,7 +62,7 @@ MeshTopology build_topology(const TriangleMesh& mesh) {
     std::vector<Index> cursor(offsets.begin(), offsets.end() - 1);
     for (Index f = 0; f < nf; ++f)
       for (int k = 0; k < 3; ++k) {
-        const Index a = mesh.triangles[f][k], b = mesh.triangles[f][(k + 1) % 3];
+        const Index a = triangles[f][k], b = triangles[f][(k + 1) % 3];
         keys[cursor[std::min(a, b)]++] = {std::max(a, b), 3 * f + static_cast<Index>(k)};
       }
   }
@@ -105,7 +106,7 @@ MeshTopology build_topology(const TriangleMesh& mesh) {
       nv,
       [&](auto emit) {
         for (Index f = 0; f < nf; ++f)
-          for (int k = 0; k < 3; ++k) emit(mesh.triangles[f][k], f);
+          for (int k = 0; k < 3; ++k) emit(triangles[f][k], f);
       },
       topo.vertex_face_offsets, topo.vertex_faces);
   return topo;
@@ -157,7 +158,13 @@ std::vector<std::vector<Index>> boundary_loops(const TriangleMesh& mesh, const M
 }
 
 FaceComponents face_components(const TriangleMesh& mesh, const MeshTopology& topo) {
-  const Index nf = mesh.num_faces();
+  assert(mesh.num_faces() == topo.face_edges.size());
+  (void)mesh;
+  return face_components(topo);
+}
+
+FaceComponents face_components(const MeshTopology& topo) {
+  const Index nf = static_cast<Index>(topo.face_edges.size());
   FaceComponents result;
   result.component_of_face.assign(nf, kInvalidIndex);
   std::vector<Index> stack;

@@ -6,6 +6,7 @@ add_executable(rugosa_tests
   test_validation.cpp
   test_io.cpp
   test_examples.cpp
+  test_hierarchy.cpp
   test_cli.cpp
   test_cgal_data.cpp
 )
@@ -28,3 +29,15 @@ add_test(NAME install_and_consume
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work -DSANITIZE=${RUGOSA_SANITIZE}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(install_and_consume PROPERTIES TIMEOUT 600)
+
+# Hierarchy recovery on meshes subdivided by CGAL and OpenMesh (test-only dependencies).
+find_package(CGAL QUIET)
+find_package(OpenMesh CONFIG QUIET)
+if(CGAL_FOUND AND TARGET OpenMeshCore)
+  add_executable(rugosa_peer_tests test_peer_subdivision.cpp)
+  target_link_libraries(rugosa_peer_tests PRIVATE rugosa::rugosa CGAL::CGAL OpenMeshCore OpenMeshTools GTest::gtest_main)
+  target_compile_definitions(rugosa_peer_tests PRIVATE RUGOSA_CGAL_DATA="${RUGOSA_CGAL_DATA_DIR}" _USE_MATH_DEFINES)
+  gtest_discover_tests(rugosa_peer_tests DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED cgal_data)
+else()
+  message(WARNING "CGAL or OpenMesh not found: the peer subdivision tests are not built (scripts/setup.sh installs them)")
+endif()

@@ -1,5 +1,6 @@
 // Real meshes: CGAL's demo data, fetched by the fetch_cgal_data test fixture (scripts/fetch-cgal-data.sh).
 
+#include <rugosa/hierarchy.hpp>
 #include <rugosa/io.hpp>
 #include <rugosa/validation.hpp>
 
@@ -99,4 +100,58 @@ TEST(CgalData, ArmadilloRoundTripOffPlyObjStlOff) {
     }
   EXPECT_LE(worst, 1e-6);
   fs::remove_all(dir);
+}
+
+TEST(CgalData, HierarchyLevelsOfTheDemoMeshes) {
+  struct Expect {
+    const char* name;
+    int levels;
+    std::vector<std::size_t> faces;  // per level, base first
+  };
+  for (const Expect& e : {Expect{"refined_elephant.off", 2, {5558, 22232, 88928}}, Expect{"geosphere.off", 2, {20, 80, 320}},
+                          Expect{"elephant.off", 0, {5558}}, Expect{"armadillo.off", 0, {52000}},
+                          Expect{"bunny00.off", 0, {75408}}}) {
+    const fs::path p = mesh_path(e.name);
+    if (!fs::exists(p)) continue;
+    const TriangleMesh m = read_mesh(p).mesh;
+    const SubdivisionHierarchy h = recover_hierarchy(m);
+    EXPECT_EQ(h.depth(), e.levels) << e.name << ": " << h.stop_reason;
+    EXPECT_FALSE(h.stop_reason.empty()) << e.name;
+    std::vector<std::size_t> faces;
+    for (const auto& level : h.levels) faces.push_back(level.triangles.size());
+    EXPECT_EQ(faces, e.faces) << e.name;
+  }
+}
+
+TEST(CgalData, RefinedElephantCoarsensToTheElephantsConnectivity) {
+  // refined_elephant.off is elephant.off subdivided twice by an approximating scheme (Loop): even vertices
+  // moved a little, so level 0 matches elephant.off through nearest vertices, face for face.
+  const fs::path fine = mesh_path("refined_elephant.off"), coarse = mesh_path("elephant.off");
+  if (!fs::exists(fine) || !fs::exists(coarse)) return;
+  const TriangleMesh f = read_mesh(fine).mesh, e = read_mesh(coarse).mesh;
+  const SubdivisionHierarchy h = recover_hierarchy(f);
+  ASSERT_EQ(h.depth(), 2);
+  const TriangleMesh base = level_mesh(h, f, 0);
+  ASSERT_EQ(base.num_vertices(), e.num_vertices());
+  std::vector<Index> nearest(base.num_vertices());
+  std::vector<bool> used(e.num_vertices(), false);
+  for (Index v = 0; v < base.num_vertices(); ++v) {
+    double best = 1e300;
+    for (Index w = 0; w < e.num_vertices(); ++w) {
+      const double d = (base.positions[v] - e.positions[w]).squaredNorm();
+      if (d < best) best = d, nearest[v] = w;
+    }
+    EXPECT_FALSE(used[nearest[v]]) << "two base vertices near elephant vertex " << nearest[v];
+    used[nearest[v]] = true;
+  }
+  auto normalised = [](Triangle t) {
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    return t;
+  };
+  std::vector<Triangle> a, b;
+  for (Triangle t : base.triangles) a.push_back(normalised({nearest[t[0]], nearest[t[1]], nearest[t[2]]}));
+  for (const Triangle& t : e.triangles) b.push_back(normalised(t));
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  EXPECT_EQ(a, b);
 }

@@ -21,6 +21,8 @@ struct SubdivisionStep {
 
 /// Splits every triangle of `coarse` into four. \pre `topology` is build_topology(coarse).
 SubdivisionStep subdivide_1to4(const TriangleMesh& coarse, const MeshTopology& topology);
+/// The same for bare triangles over `num_vertices` vertices.
+SubdivisionStep subdivide_1to4(std::span<const Triangle> triangles, Index num_vertices, const MeshTopology& topology);
 
 /// Midpoint subdivision: M^{j+1} with odd vertices at their edge midpoints.
 TriangleMesh subdivide_midpoint(const TriangleMesh& coarse);

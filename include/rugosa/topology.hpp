@@ -50,6 +50,8 @@ struct MeshTopology {
 /// Builds the adjacency of `mesh`. Every index must be < #V (see validate()).
 /// Edges are numbered in the order of their smaller endpoint, then the larger one.
 MeshTopology build_topology(const TriangleMesh& mesh);
+/// The same for bare triangles over `num_vertices` vertices (positions are not needed for adjacency).
+MeshTopology build_topology(std::span<const Triangle> triangles, Index num_vertices);
 
 /// Boundary loops as closed vertex cycles, in the direction the faces traverse them.
 /// Only edges with exactly one face count; a loop through a non-manifold vertex is split where it is ambiguous.
@@ -62,5 +64,7 @@ struct FaceComponents {
 };
 /// Connected components of the faces of `mesh` through shared edges.
 FaceComponents face_components(const TriangleMesh& mesh, const MeshTopology& topology);
+/// The same from the adjacency alone.
+FaceComponents face_components(const MeshTopology& topology);
 
 }  // namespace rugosa

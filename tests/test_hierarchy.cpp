@@ -1,0 +1,221 @@
+#include "test_helpers.hpp"
+
+#include <rugosa/errors.hpp>
+#include <rugosa/examples.hpp>
+#include <rugosa/hierarchy.hpp>
+#include <rugosa/subdivision.hpp>
+#include <rugosa/topology.hpp>
+#include <rugosa/validation.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <gtest/gtest.h>
+#include <map>
+#include <numbers>
+#include <random>
+
+using namespace rugosa;
+
+namespace {
+
+// Shuffles vertex order, face order and the starting corner of every face (orientation kept).
+TriangleMesh shuffled(const TriangleMesh& m, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::vector<Index> perm(m.num_vertices());
+  std::iota(perm.begin(), perm.end(), Index{0});
+  std::shuffle(perm.begin(), perm.end(), rng);
+  TriangleMesh out;
+  out.positions.resize(m.num_vertices());
+  for (Index v = 0; v < m.num_vertices(); ++v) out.positions[perm[v]] = m.positions[v];
+  out.triangles = m.triangles;
+  std::shuffle(out.triangles.begin(), out.triangles.end(), rng);
+  for (Triangle& t : out.triangles) {
+    for (Index& v : t) v = perm[v];
+    std::rotate(t.begin(), t.begin() + rng() % 3, t.end());
+  }
+  return out;
+}
+
+// A mesh as a set of faces, each a rotation-normalised triple of positions: equal for equal meshes in any order.
+std::vector<std::array<std::array<double, 3>, 3>> face_set(const TriangleMesh& m) {
+  std::vector<std::array<std::array<double, 3>, 3>> faces;
+  for (const Triangle& t : m.triangles) {
+    std::array<std::array<double, 3>, 3> f;
+    for (int k = 0; k < 3; ++k) f[k] = {m.positions[t[k]].x(), m.positions[t[k]].y(), m.positions[t[k]].z()};
+    std::rotate(f.begin(), std::min_element(f.begin(), f.end()), f.end());
+    faces.push_back(f);
+  }
+  std::sort(faces.begin(), faces.end());
+  return faces;
+}
+
+// A fan of k triangles around a centre of valence k (open: the rim has valence 3).
+TriangleMesh fan(int k) {
+  TriangleMesh m;
+  m.positions.push_back({0, 0, 0.3});
+  for (int i = 0; i < k; ++i) {
+    const double a = 2 * std::numbers::pi * i / k;
+    m.positions.push_back({std::cos(a), std::sin(a), 0});
+  }
+  for (int i = 0; i < k; ++i) m.triangles.push_back({0, Index(1 + i), Index(1 + (i + 1) % k)});
+  return m;
+}
+
+// Checks every structural promise of the canonical hierarchy against the input mesh.
+void expect_consistent(const SubdivisionHierarchy& h, const TriangleMesh& mesh) {
+  const int J = h.depth();
+  ASSERT_EQ(h.vertex_order.size(), mesh.num_vertices());
+  ASSERT_EQ(h.face_order.size(), mesh.num_faces());
+  for (Index i = 0; i < h.vertex_order.size(); ++i) EXPECT_EQ(h.vertex_rank[h.vertex_order[i]], i);
+  std::vector<Index> faces = h.face_order;
+  std::sort(faces.begin(), faces.end());
+  for (Index f = 0; f < faces.size(); ++f) ASSERT_EQ(faces[f], f);  // a permutation
+  for (int j = 0; j < J; ++j) {
+    const HierarchyLevel& c = h.levels[j];
+    const HierarchyLevel& f = h.levels[j + 1];
+    EXPECT_EQ(f.triangles.size(), 4 * c.triangles.size());
+    EXPECT_EQ(f.num_vertices, c.num_vertices + c.edges.size());          // V' = V + E
+    EXPECT_EQ(f.edges.size(), 2 * c.edges.size() + 3 * c.triangles.size());  // E' = 2E + 3F
+    const MeshTopology topo = build_topology(c.triangles, c.num_vertices);
+    for (Index face = 0; face < f.triangles.size(); ++face) {
+      const Triangle& parent = c.triangles[SubdivisionHierarchy::parent_face(face)];
+      const Triangle& child = f.triangles[face];
+      const int slot = SubdivisionHierarchy::child_slot(face);
+      int evens = 0;
+      for (Index v : child) {
+        if (v < c.num_vertices) {
+          ++evens;
+          EXPECT_EQ(v, parent[slot]) << "a corner child holds its parent's corner";
+        } else {
+          const auto& e = c.edges[h.parent_edge(j, v)];
+          EXPECT_TRUE(std::count(parent.begin(), parent.end(), e[0]) && std::count(parent.begin(), parent.end(), e[1]))
+              << "odd vertex on an edge of the parent face";
+        }
+      }
+      EXPECT_EQ(evens, slot == 3 ? 0 : 1);
+    }
+  }
+  // The finest level is the input, face for face.
+  for (Index f = 0; f < mesh.num_faces(); ++f) {
+    Triangle a = h.levels[J].triangles[f];
+    Triangle b = mesh.triangles[h.face_order[f]];
+    for (Index& v : b) v = h.vertex_rank[v];
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    EXPECT_EQ(a, b);
+  }
+}
+
+}  // namespace
+
+TEST(Hierarchy, ExamplesRecoverTheirLevelsAndBaseForEverySeedAndShape) {
+  for (ExampleShape shape : {ExampleShape::Sphere, ExampleShape::Torus, ExampleShape::Patch})
+    for (int levels : {0, 1, 3, 4})
+      for (std::uint64_t seed : {1u, 2u, 99u}) {
+        const Example ex = make_example(shape, {.levels = levels, .seed = seed});
+        for (unsigned shuffle_seed : {0u, 7u}) {
+          const TriangleMesh mesh = shuffle_seed ? shuffled(ex.mesh, shuffle_seed) : ex.mesh;
+          const SubdivisionHierarchy h = recover_hierarchy(mesh);
+          ASSERT_EQ(h.depth(), levels) << int(shape) << " seed " << seed << " shuffle " << shuffle_seed << ": "
+                                       << h.stop_reason;
+          EXPECT_FALSE(h.stop_reason.empty());
+          expect_consistent(h, mesh);
+          // Coarsening to level 0 gives exactly the base: same positions, same triangles up to order.
+          EXPECT_EQ(face_set(level_mesh(h, mesh, 0)), face_set(ex.base));
+        }
+      }
+}
+
+TEST(Hierarchy, ShufflingChangesOnlyTheNumbering) {
+  const TriangleMesh mesh = make_example(ExampleShape::Torus, {.levels = 3}).mesh;
+  const SubdivisionHierarchy a = recover_hierarchy(mesh);
+  const TriangleMesh other = shuffled(mesh, 3);
+  const SubdivisionHierarchy b = recover_hierarchy(other);
+  ASSERT_EQ(a.depth(), b.depth());
+  for (int j = 0; j <= a.depth(); ++j) {
+    EXPECT_EQ(a.levels[j].num_vertices, b.levels[j].num_vertices);
+    EXPECT_EQ(a.levels[j].edges.size(), b.levels[j].edges.size());
+    EXPECT_EQ(face_set(level_mesh(a, mesh, j)), face_set(level_mesh(b, other, j)));
+  }
+}
+
+TEST(Hierarchy, OddVerticesSitOnTheirParentEdges) {
+  // Midpoint subdivision: each odd vertex is exactly the midpoint of its parent edge.
+  TriangleMesh m = test::tetrahedron();
+  for (int i = 0; i < 4; ++i) m = subdivide_midpoint(m);
+  const TriangleMesh mesh = shuffled(m, 11);
+  const SubdivisionHierarchy h = recover_hierarchy(mesh);
+  ASSERT_EQ(h.depth(), 4) << h.stop_reason;
+  const std::vector<Vec3> x = level_ordered_positions(h, mesh);
+  for (int j = 0; j < h.depth(); ++j)
+    for (Index v = h.levels[j].num_vertices; v < h.levels[j + 1].num_vertices; ++v) {
+      const auto& e = h.levels[j].edges[h.parent_edge(j, v)];
+      EXPECT_EQ(x[v], 0.5 * (x[e[0]] + x[e[1]]));
+    }
+  EXPECT_EQ(h.levels[0].num_vertices, 4u);
+  EXPECT_EQ(h.levels[0].triangles.size(), 4u);
+}
+
+TEST(Hierarchy, ExtraordinaryValencesThreeToTwelveOnOpenMeshes) {
+  for (int k = 3; k <= 12; ++k) {
+    TriangleMesh m = fan(k);
+    m = subdivide_midpoint(subdivide_midpoint(m));
+    const SubdivisionHierarchy h = recover_hierarchy(shuffled(m, Index(k)));
+    EXPECT_EQ(h.depth(), 2) << "valence " << k << ": " << h.stop_reason;
+    EXPECT_EQ(h.levels[0].triangles.size(), std::size_t(k));
+    EXPECT_EQ(h.levels[0].num_vertices, Index(k + 1));
+  }
+}
+
+TEST(Hierarchy, NotSemiRegularGivesZeroLevelsAndAReason) {
+  const SubdivisionHierarchy tetra = recover_hierarchy(test::tetrahedron());
+  EXPECT_EQ(tetra.depth(), 0);
+  EXPECT_EQ(tetra.stop_reason, "vertices 0 and 1 are adjacent and both irregular (valences 3 and 3)");
+  expect_consistent(tetra, test::tetrahedron());
+  const SubdivisionHierarchy square = recover_hierarchy(test::square());
+  EXPECT_EQ(square.depth(), 0);
+  EXPECT_EQ(square.stop_reason, "2 faces is not a multiple of 4");
+  // A subdivided mesh with one face flipped to another diagonal is semi-regular nowhere.
+  TriangleMesh m = subdivide_midpoint(test::tetrahedron());
+  const MeshTopology topo = build_topology(m);
+  // Flip the edge shared by faces 0 and its neighbour across edge 1 (two corner/centre faces).
+  const Index f = 0, g = topo.neighbor_face(0, 1);
+  const Index a = m.triangles[f][1], b = m.triangles[f][2], c = m.triangles[f][0];
+  Index d = kInvalidIndex;
+  for (Index v : m.triangles[g])
+    if (v != a && v != b) d = v;
+  m.triangles[f] = {c, a, d};
+  m.triangles[g] = {c, d, b};
+  ASSERT_TRUE(validate(m).manifold());
+  EXPECT_EQ(recover_hierarchy(m).depth(), 0);
+}
+
+TEST(Hierarchy, MaxLevelsAndComponentsOfDifferentDepth) {
+  const TriangleMesh sphere = make_example(ExampleShape::Sphere, {.levels = 4}).mesh;
+  const SubdivisionHierarchy two = recover_hierarchy(sphere, {.max_levels = 2});
+  EXPECT_EQ(two.depth(), 2);
+  EXPECT_TRUE(two.stop_reason.empty());
+  EXPECT_EQ(two.levels[0].triangles.size(), 20u * 16u);
+  expect_consistent(two, sphere);
+
+  // A sphere with 2 levels next to a torus with 3: the whole mesh gets 2, each component reports its own.
+  TriangleMesh both = make_example(ExampleShape::Sphere, {.levels = 2}).mesh;
+  const TriangleMesh torus = make_example(ExampleShape::Torus, {.levels = 3}).mesh;
+  const Index offset = both.num_vertices();
+  for (const Vec3& p : torus.positions) both.positions.push_back(p + Vec3(5, 0, 0));
+  for (Triangle t : torus.triangles) both.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  const SubdivisionHierarchy h = recover_hierarchy(shuffled(both, 5));
+  EXPECT_EQ(h.depth(), 2);
+  std::vector<int> levels = h.component_levels;
+  std::sort(levels.begin(), levels.end());
+  EXPECT_EQ(levels, (std::vector<int>{2, 3}));
+  EXPECT_EQ(h.levels[0].triangles.size(), 20u + 64u * 4u);
+}
+
+TEST(Hierarchy, LevelMeshRejectsMissingLevels) {
+  const TriangleMesh m = make_example(ExampleShape::Patch, {.levels = 1}).mesh;
+  const SubdivisionHierarchy h = recover_hierarchy(m);
+  EXPECT_THROW(level_mesh(h, m, 2), InvalidArgument);
+  EXPECT_THROW(level_mesh(h, m, -1), InvalidArgument);
+  EXPECT_EQ(level_mesh(h, m, 1).num_faces(), m.num_faces());
+}
