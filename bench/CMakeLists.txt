@@ -13,3 +13,6 @@ if(TARGET OpenMeshCore)
 else()
   message(STATUS "OpenMesh not found: bench_io runs without its peer")
 endif()
+
+add_executable(bench_hierarchy bench_hierarchy.cpp alloc_counter.cpp)
+target_link_libraries(bench_hierarchy PRIVATE rugosa_bench_support)

@@ -38,17 +38,14 @@ enum VertexClass : std::uint8_t { kNone = 0, kEven = 1, kOdd = 2 };
 
 class Coarsener {
  public:
-  Coarsener(const std::vector<Triangle>& tris, Index num_vertices)
-      : tris_(tris), nv_(num_vertices), topo_(build_topology(tris, num_vertices)) {}
-
-  const MeshTopology& topology() const { return topo_; }
+  // `component` gives each face's connected component (count `components`).
+  Coarsener(const std::vector<Triangle>& tris, Index num_vertices, const MeshTopology& topology,
+            const std::vector<Index>& component, Index components)
+      : tris_(tris), nv_(num_vertices), topo_(topology), component_(component), components_(components) {}
 
   // Tries one level down on every component; false (with `reason`) if any component has none.
   bool run(CoarseLevel& out, std::string& reason) {
     const Index nf = static_cast<Index>(tris_.size());
-    for (Index e = 0; e < topo_.num_edges(); ++e)
-      if (topo_.edge_face_count[e] > 2)
-        throw MeshError(fmt::format("edge ({}, {}) has more than two faces", topo_.edges[e][0], topo_.edges[e][1]));
     if (nf == 0 || nf % 4 != 0) {
       reason = fmt::format("{} face{} is not a multiple of 4", nf, nf == 1 ? "" : "s");
       return false;
@@ -61,15 +58,14 @@ class Coarsener {
     vclass_.assign(nv_, kNone);
     parent_.assign(nv_, {kInvalidIndex, kInvalidIndex});
 
-    const FaceComponents comps = face_components(topo_);
-    std::vector<Index> offsets(comps.count + 1, 0), faces(nf);
-    for (Index f = 0; f < nf; ++f) ++offsets[comps.component_of_face[f] + 1];
+    std::vector<Index> offsets(components_ + 1, 0), faces(nf);
+    for (Index f = 0; f < nf; ++f) ++offsets[component_[f] + 1];
     std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
     {
       std::vector<Index> cursor(offsets.begin(), offsets.end() - 1);
-      for (Index f = 0; f < nf; ++f) faces[cursor[comps.component_of_face[f]]++] = f;
+      for (Index f = 0; f < nf; ++f) faces[cursor[component_[f]]++] = f;
     }
-    for (Index c = 0; c < comps.count; ++c) {
+    for (Index c = 0; c < components_; ++c) {
       const std::span<const Index> comp(faces.data() + offsets[c], offsets[c + 1] - offsets[c]);
       if (!coarsen_component(comp, out)) {
         reason = explain_failure(comp);
@@ -216,7 +212,9 @@ class Coarsener {
 
   const std::vector<Triangle>& tris_;
   Index nv_;
-  MeshTopology topo_;
+  const MeshTopology& topo_;
+  const std::vector<Index>& component_;
+  Index components_;
   std::vector<bool> boundary_;
   std::vector<std::uint8_t> role_;
   std::vector<Index> owner_;
@@ -226,18 +224,20 @@ class Coarsener {
 };
 
 // Checks the coarse mesh of a step: manifold edges, and exactly one coarse edge per odd vertex.
-bool coarse_is_valid(const CoarseLevel& level, const MeshTopology& coarse_topo, std::string& reason) {
-  std::size_t odd_count = 0;
+bool coarse_is_valid(const CoarseLevel& level, const MeshTopology& coarse_topo, Index nv, std::string& reason) {
   for (Index e = 0; e < coarse_topo.num_edges(); ++e)
     if (coarse_topo.edge_face_count[e] > 2) {
       reason = "the coarser mesh would have an edge with more than two faces";
       return false;
     }
-  std::vector<Index> odd;
-  odd.reserve(level.odd.size() * 3);
-  for (const auto& o : level.odd) odd.insert(odd.end(), o.begin(), o.end());
-  std::sort(odd.begin(), odd.end());
-  odd_count = static_cast<std::size_t>(std::unique(odd.begin(), odd.end()) - odd.begin());
+  std::vector<bool> seen(nv, false);
+  std::size_t odd_count = 0;
+  for (const auto& o : level.odd)
+    for (Index v : o)
+      if (!seen[v]) {
+        seen[v] = true;
+        ++odd_count;
+      }
   if (odd_count != coarse_topo.num_edges()) {
     reason = "the coarser mesh would not have one edge per removed vertex";
     return false;
@@ -245,60 +245,65 @@ bool coarse_is_valid(const CoarseLevel& level, const MeshTopology& coarse_topo, 
   return true;
 }
 
-}  // namespace
-
-namespace detail {
-// Runs the coarsening steps on `tris` (input vertex ids), fine to coarse; returns them, and the reason it stopped.
-std::vector<CoarseLevel> coarsen_all(std::vector<Triangle> tris, Index nv, int max_levels, std::string& reason);
-}  // namespace detail
-
-std::vector<CoarseLevel> detail::coarsen_all(std::vector<Triangle> tris, Index nv, int max_levels,
-                                             std::string& reason) {
+// Runs the coarsening steps on `tris` (input vertex ids, adjacency `topo`), fine to coarse; returns them, and
+// the reason it stopped. A coarse face belongs to the component of its children.
+std::vector<CoarseLevel> coarsen_all(std::vector<Triangle> tris, Index nv, MeshTopology topo,
+                                     std::vector<Index> component, Index components, int max_levels,
+                                     std::string& reason) {
   std::vector<CoarseLevel> steps;
   reason.clear();
   while (max_levels < 0 || static_cast<int>(steps.size()) < max_levels) {
     CoarseLevel level;
     std::string why;
-    {
-      Coarsener c(tris, nv);
-      if (!c.run(level, why)) {
-        reason = steps.empty() ? why : "the base mesh is not subdivided: " + why;
-        break;
-      }
-    }
-    const MeshTopology coarse_topo = build_topology(level.triangles, nv);
-    if (!coarse_is_valid(level, coarse_topo, why)) {
+    if (!Coarsener(tris, nv, topo, component, components).run(level, why)) {
       reason = steps.empty() ? why : "the base mesh is not subdivided: " + why;
       break;
     }
+    MeshTopology coarse_topo = build_topology(level.triangles, nv);
+    if (!coarse_is_valid(level, coarse_topo, nv, why)) {
+      reason = steps.empty() ? why : "the base mesh is not subdivided: " + why;
+      break;
+    }
+    std::vector<Index> coarse_component(level.triangles.size());
+    for (std::size_t r = 0; r < coarse_component.size(); ++r) coarse_component[r] = component[level.children[r][3]];
+    component = std::move(coarse_component);
+    topo = std::move(coarse_topo);
     tris = level.triangles;
     steps.push_back(std::move(level));
   }
   return steps;
 }
 
+}  // namespace
+
 SubdivisionHierarchy recover_hierarchy(const TriangleMesh& mesh, const HierarchyOptions& options) {
   const Index nv = mesh.num_vertices();
   const Index nf = mesh.num_faces();
   SubdivisionHierarchy h;
-  std::vector<CoarseLevel> steps = detail::coarsen_all(mesh.triangles, nv, options.max_levels, h.stop_reason);
-  const int J = static_cast<int>(steps.size());
+  MeshTopology topo = build_topology(mesh);
+  for (Index e = 0; e < topo.num_edges(); ++e)
+    if (topo.edge_face_count[e] > 2)
+      throw MeshError(fmt::format("edge ({}, {}) has more than two faces", topo.edges[e][0], topo.edges[e][1]));
+  FaceComponents comps = face_components(topo);
 
   // Each component's own depth, when there are several (the whole mesh gets the smallest).
-  {
-    const MeshTopology topo = build_topology(mesh);
-    const FaceComponents comps = face_components(mesh, topo);
-    if (comps.count <= 1) {
-      h.component_levels.assign(comps.count, J);
-    } else {
-      std::vector<std::vector<Triangle>> parts(comps.count);
-      for (Index f = 0; f < nf; ++f) parts[comps.component_of_face[f]].push_back(mesh.triangles[f]);
-      for (auto& part : parts) {
-        std::string ignored;
-        h.component_levels.push_back(static_cast<int>(detail::coarsen_all(std::move(part), nv, -1, ignored).size()));
-      }
+  if (comps.count <= 1) {
+    h.component_levels.assign(comps.count, 0);
+  } else {
+    std::vector<std::vector<Triangle>> parts(comps.count);
+    for (Index f = 0; f < nf; ++f) parts[comps.component_of_face[f]].push_back(mesh.triangles[f]);
+    for (auto& part : parts) {
+      std::string ignored;
+      MeshTopology part_topo = build_topology(part, nv);
+      std::vector<Index> one(part.size(), 0);
+      h.component_levels.push_back(static_cast<int>(
+          coarsen_all(std::move(part), nv, std::move(part_topo), std::move(one), 1, -1, ignored).size()));
     }
   }
+  std::vector<CoarseLevel> steps = coarsen_all(mesh.triangles, nv, std::move(topo), std::move(comps.component_of_face),
+                                               comps.count, options.max_levels, h.stop_reason);
+  const int J = static_cast<int>(steps.size());
+  if (comps.count == 1) h.component_levels[0] = J;
 
   // Canonical numbering, from the base up. Level j's faces map to the coarse faces of steps[J - 1 - j].
   h.vertex_rank.assign(nv, kInvalidIndex);
@@ -328,10 +333,10 @@ SubdivisionHierarchy recover_hierarchy(const TriangleMesh& mesh, const Hierarchy
   for (int j = 0; j < J; ++j) {
     HierarchyLevel& level = h.levels[j];
     level.num_vertices = static_cast<Index>(h.vertex_order.size());
-    const MeshTopology topo = build_topology(level.triangles, level.num_vertices);
-    level.edges = topo.edges;
+    const MeshTopology level_topo = build_topology(level.triangles, level.num_vertices);
+    level.edges = level_topo.edges;
     const CoarseLevel& step = steps[J - 1 - j];
-    h.vertex_order.resize(std::size_t{level.num_vertices} + topo.num_edges(), kInvalidIndex);
+    h.vertex_order.resize(std::size_t{level.num_vertices} + level_topo.num_edges(), kInvalidIndex);
     std::vector<Index> next(std::size_t{4} * level.triangles.size());
     for (Index f = 0; f < level.triangles.size(); ++f) {
       const Index r = canon_to_step[f];
@@ -348,13 +353,13 @@ SubdivisionHierarchy recover_hierarchy(const TriangleMesh& mesh, const Hierarchy
         }
         assert(slot >= 0);
         const Index odd = step.odd[r][slot];
-        const Index id = level.num_vertices + topo.face_edges[f][k];
+        const Index id = level.num_vertices + level_topo.face_edges[f][k];
         h.vertex_order[id] = odd;
         h.vertex_rank[odd] = id;
       }
       next[4 * f + 3] = step.children[r][3];
     }
-    h.levels[j + 1].triangles = subdivide_1to4(level.triangles, level.num_vertices, topo).triangles;
+    h.levels[j + 1].triangles = subdivide_1to4(level.triangles, level.num_vertices, level_topo).triangles;
     canon_to_step = std::move(next);
   }
   // Vertices in no face go last, so that every input vertex has a rank.

@@ -143,6 +143,56 @@ TEST_F(Cli, ConvertRoundTripThroughAllFormats) {
     }
 }
 
+TEST_F(Cli, InfoReportsSubdivisionLevels) {
+  const fs::path mesh = dir_ / "sphere.off";
+  ASSERT_EQ(run("example sphere --levels 3 -o \"" + mesh.string() + "\"").code, 0);
+  CliResult r = run("info --json \"" + mesh.string() + "\"");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["subdivision_levels"], 3);
+  ASSERT_EQ(j["levels"].size(), 4u);
+  // Icosahedron refined: V = 10 4^l + 2, E = 30 4^l, F = 20 4^l.
+  for (int l = 0; l <= 3; ++l) {
+    EXPECT_EQ(j["levels"][l]["level"], l);
+    EXPECT_EQ(j["levels"][l]["vertices"], 10 * (1 << (2 * l)) + 2);
+    EXPECT_EQ(j["levels"][l]["edges"], 30 * (1 << (2 * l)));
+    EXPECT_EQ(j["levels"][l]["faces"], 20 * (1 << (2 * l)));
+  }
+  r = run("info --json --levels 1 \"" + mesh.string() + "\"");
+  EXPECT_EQ(nlohmann::json::parse(r.out)["subdivision_levels"], 1);
+
+  const fs::path tetra = dir_ / "tetra.off";
+  std::ofstream(tetra) << "OFF\n4 4 0\n1 1 1\n1 -1 -1\n-1 1 -1\n-1 -1 1\n3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n";
+  r = run("info \"" + tetra.string() + "\"");
+  ASSERT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("subdivision levels 0: vertices 0 and 1 are adjacent and both irregular (valences 3 and 3)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("remesh"), std::string::npos);
+}
+
+TEST_F(Cli, CoarsenWritesTheBaseAndRefusesFlatMeshes) {
+  const fs::path mesh = dir_ / "torus.ply";
+  ASSERT_EQ(run("example torus --levels 2 -o \"" + mesh.string() + "\"").code, 0);
+  const fs::path base = dir_ / "out" / "base.off";
+  CliResult r = run("coarsen \"" + mesh.string() + "\" --level 0 -o \"" + base.string() + "\"");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto b = rugosa::read_mesh(base).mesh;
+  EXPECT_EQ(b.num_vertices(), 32u);
+  EXPECT_EQ(b.num_faces(), 64u);
+  r = run("coarsen \"" + mesh.string() + "\" --level 3 -o \"" + (dir_ / "out" / "x.off").string() + "\"");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "rugosa: error: " + mesh.string() + ": --level 3 but the mesh has levels 0 to 2\n");
+  const fs::path tetra = dir_ / "tetra.off";
+  std::ofstream(tetra) << "OFF\n4 4 0\n1 1 1\n1 -1 -1\n-1 1 -1\n-1 -1 1\n3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n";
+  r = run("coarsen \"" + tetra.string() + "\" --level 0 -o \"" + (dir_ / "out" / "y.off").string() + "\"");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "rugosa: error: " + tetra.string() +
+                       ": 0 subdivision levels: vertices 0 and 1 are adjacent and both irregular (valences 3 and 3)\n");
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "x.off"));
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "y.off"));
+}
+
 TEST_F(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(run("").code, 2);
   EXPECT_EQ(run("frobnicate").code, 2);
