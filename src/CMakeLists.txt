@@ -5,6 +5,7 @@ add_library(rugosa
   validation.cpp
   subdivision.cpp
   hierarchy.cpp
+  lifting.cpp
   examples.cpp
   io/io.cpp
   io/read_off.cpp

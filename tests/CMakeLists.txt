@@ -7,6 +7,7 @@ add_executable(rugosa_tests
   test_io.cpp
   test_examples.cpp
   test_hierarchy.cpp
+  test_lifting.cpp
   test_cli.cpp
   test_cgal_data.cpp
 )
