@@ -10,5 +10,8 @@ void add_check_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_example_command(CLI::App& app);
 void add_coarsen_command(CLI::App& app);
+void add_analyze_command(CLI::App& app);
+void add_synthesize_command(CLI::App& app);
+void add_filter_command(CLI::App& app);
 
 }  // namespace rugosa::cli

@@ -19,6 +19,9 @@ int main(int argc, char** argv) {
   rugosa::cli::add_convert_command(app);
   rugosa::cli::add_example_command(app);
   rugosa::cli::add_coarsen_command(app);
+  rugosa::cli::add_analyze_command(app);
+  rugosa::cli::add_synthesize_command(app);
+  rugosa::cli::add_filter_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

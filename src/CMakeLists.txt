@@ -6,6 +6,7 @@ add_library(rugosa
   subdivision.cpp
   hierarchy.cpp
   lifting.cpp
+  wavelet_io.cpp
   examples.cpp
   io/io.cpp
   io/read_off.cpp
@@ -21,5 +22,6 @@ target_include_directories(rugosa
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(rugosa PUBLIC cxx_std_20)
 find_package(Threads REQUIRED)
-target_link_libraries(rugosa PUBLIC Eigen3::Eigen Threads::Threads PRIVATE fmt::fmt $<BUILD_INTERFACE:rugosa_warnings>)
+target_link_libraries(rugosa PUBLIC Eigen3::Eigen Threads::Threads PRIVATE fmt::fmt
+                      $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:rugosa_warnings>)
 set_target_properties(rugosa PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -193,6 +193,68 @@ TEST_F(Cli, CoarsenWritesTheBaseAndRefusesFlatMeshes) {
   EXPECT_FALSE(fs::exists(dir_ / "out" / "y.off"));
 }
 
+TEST_F(Cli, AnalyzeSynthesizeRoundTripAndSummary) {
+  const fs::path mesh = dir_ / "patch.off";
+  ASSERT_EQ(run("example patch --levels 3 --seed 2 -o \"" + mesh.string() + "\"").code, 0);
+  const auto input = rugosa::read_mesh(mesh).mesh;
+  const double diag = rugosa::bounding_box(input).diagonal();
+  for (const std::string options : {"", "--predict butterfly --update mean", "--predict zorin --order up --update mean",
+                                    "--predict compact --normalize", "--update lsq"}) {
+    const fs::path out = dir_ / "analysis";
+    fs::remove_all(out);
+    CliResult r = run("analyze \"" + mesh.string() + "\" -o \"" + out.string() + "\" " + options);
+    ASSERT_EQ(r.code, 0) << options << ": " << r.err;
+    const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+    ASSERT_EQ(summary["levels"].size(), 3u);
+    // One coefficient per edge of M^j. Patch base: 25 vertices, 32 faces, so 56 edges (V - E + F = 1); then
+    // E' = 2E + 3F with F' = 4F: 56, 208, 800.
+    const int edges[] = {56, 208, 800};
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_EQ(summary["levels"][j]["coefficients"], edges[j]);
+      EXPECT_GE(summary["levels"][j]["max_norm"].get<double>(), summary["levels"][j]["median_norm"].get<double>());
+      EXPECT_GT(summary["levels"][j]["energy"].get<double>(), 0.0);
+    }
+    const fs::path back = dir_ / "back.off";
+    r = run("synthesize \"" + out.string() + "\" -o \"" + back.string() + "\"");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto rebuilt = rugosa::read_mesh(back).mesh;
+    ASSERT_EQ(rebuilt.triangles, input.triangles);  // input order restored
+    for (rugosa::Index v = 0; v < input.num_vertices(); ++v)
+      EXPECT_LE((rebuilt.positions[v] - input.positions[v]).norm(), 1e-12 * diag) << options;
+  }
+  // A folder that is not an analysis, and a flat mesh.
+  CliResult r = run("synthesize \"" + dir_.string() + "\" -o \"" + (dir_ / "x.off").string() + "\"");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "rugosa: error: " + dir_.string() + ": not a rugosa analysis folder (no lifting.json)\n");
+  const fs::path tetra = dir_ / "tetra.off";
+  std::ofstream(tetra) << "OFF\n4 4 0\n1 1 1\n1 -1 -1\n-1 1 -1\n-1 -1 1\n3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n";
+  r = run("analyze \"" + tetra.string() + "\" -o \"" + (dir_ / "t").string() + "\"");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("0 subdivision levels"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "t"));
+  r = run("analyze \"" + mesh.string() + "\" -o \"" + (dir_ / "u").string() + "\" --predict butterfly --update lsq");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(fs::exists(dir_ / "u"));
+}
+
+TEST_F(Cli, FilterKeepsTheLargestCoefficients) {
+  const fs::path mesh = dir_ / "sphere.ply";
+  ASSERT_EQ(run("example sphere --levels 4 -o \"" + mesh.string() + "\"").code, 0);
+  const fs::path out = dir_ / "filtered.ply";
+  CliResult all = run("filter \"" + mesh.string() + "\" --keep 1 -o \"" + out.string() + "\"");
+  ASSERT_EQ(all.code, 0) << all.err;
+  EXPECT_NE(all.out.find("kept 2550 of 2550 coefficients (100.0%)"), std::string::npos) << all.out;
+  CliResult some = run("filter \"" + mesh.string() + "\" --keep 0.1 -o \"" + out.string() + "\"");
+  ASSERT_EQ(some.code, 0) << some.err;
+  EXPECT_NE(some.out.find("kept 255 of 2550"), std::string::npos) << some.out;
+  const auto a = rugosa::read_mesh(mesh).mesh, b = rugosa::read_mesh(out).mesh;
+  double worst = 0;
+  for (rugosa::Index v = 0; v < a.num_vertices(); ++v) worst = std::max(worst, (a.positions[v] - b.positions[v]).norm());
+  EXPECT_GT(worst, 1e-6);  // something was removed
+  EXPECT_LT(worst, 0.2);   // the shape is still a unit sphere
+  EXPECT_EQ(run("filter \"" + mesh.string() + "\" -o \"" + out.string() + "\"").code, 2);  // neither option
+}
+
 TEST_F(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(run("").code, 2);
   EXPECT_EQ(run("frobnicate").code, 2);

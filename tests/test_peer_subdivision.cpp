@@ -3,6 +3,7 @@
 
 #include <rugosa/hierarchy.hpp>
 #include <rugosa/io.hpp>
+#include <rugosa/lifting.hpp>
 #include <rugosa/validation.hpp>
 
 #include <CGAL/Simple_cartesian.h>
@@ -65,8 +66,14 @@ TriangleMesh from_cgal(const CgalMesh& sm) {
 }
 
 using OmMesh = OpenMesh::TriMesh_ArrayKernelT<>;
+struct DoubleTraits : OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3d;
+  using Normal = OpenMesh::Vec3d;
+};
+using OmMeshD = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
 
-TriangleMesh from_openmesh(const OmMesh& om) {
+template <typename Mesh>
+TriangleMesh from_openmesh(const Mesh& om) {
   TriangleMesh m;
   for (auto v : om.vertices()) {
     const auto p = om.point(v);
@@ -126,5 +133,33 @@ TEST(PeerSubdivision, OpenMeshLoopAndModifiedButterfly) {
       expect_levels(from_openmesh(om), steps, base,
                     std::string(scheme == 0 ? "OpenMesh Loop " : "OpenMesh modified Butterfly ") + name);
     }
+  }
+}
+
+TEST(PeerSubdivision, ZorinAnalysisOfOpenMeshModifiedButterflyGivesZeroDetails) {
+  // An independent check of the Zorin stencils: OpenMesh's modified Butterfly (Zorin et al. 1996, 8-point
+  // regular mask, 1-ring masks at extraordinary vertices, mean of both when both ends are extraordinary) on a
+  // closed mesh with many valences; analysing its output with rugosa's Zorin prediction leaves no detail.
+  const fs::path p = mesh_path("elephant.off");
+  if (!fs::exists(p)) return;
+  OmMeshD om;
+  ASSERT_TRUE(OpenMesh::IO::read_mesh(om, p.string()));
+  OpenMesh::Subdivider::Uniform::ModifiedButterflyT<OmMeshD> butterfly;
+  butterfly.attach(om);
+  butterfly(2);
+  butterfly.detach();
+  const TriangleMesh fine = shuffled(from_openmesh(om), 3);
+  const SubdivisionHierarchy h = recover_hierarchy(fine);
+  ASSERT_EQ(h.depth(), 2) << h.stop_reason;
+  const double diag = bounding_box(fine).diagonal();
+  for (Prediction pred : {Prediction::Zorin, Prediction::Butterfly}) {
+    const WaveletDecomposition d = analyze(h, fine, {.predict = pred});
+    double worst = 0;
+    for (const auto& level : d.coefficients)
+      for (const Vec3& c : level) worst = std::max(worst, c.norm());
+    if (pred == Prediction::Zorin)
+      EXPECT_LT(worst, 1e-12 * diag);
+    else
+      EXPECT_GT(worst, 1e-6 * diag);  // the classical stencil differs at extraordinary vertices
   }
 }
