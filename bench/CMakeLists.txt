@@ -16,3 +16,10 @@ endif()
 
 add_executable(bench_hierarchy bench_hierarchy.cpp alloc_counter.cpp)
 target_link_libraries(bench_hierarchy PRIVATE rugosa_bench_support)
+
+add_executable(bench_lifting bench_lifting.cpp alloc_counter.cpp)
+target_link_libraries(bench_lifting PRIVATE rugosa_bench_support)
+if(TARGET OpenMeshCore)
+  target_link_libraries(bench_lifting PRIVATE OpenMeshCore OpenMeshTools)
+  target_compile_definitions(bench_lifting PRIVATE RUGOSA_HAVE_OPENMESH=1 _USE_MATH_DEFINES)
+endif()

@@ -83,7 +83,7 @@ void run_info(const InfoSettings& s) {
     for (int l = 0; l <= h.depth(); ++l)
       levels.push_back({{"level", l},
                         {"vertices", h.levels[l].num_vertices},
-                        {"edges", h.levels[l].edges.size()},
+                        {"edges", h.levels[l].num_edges},
                         {"faces", h.levels[l].triangles.size()}});
     j["levels"] = levels;
     j["component_levels"] = h.component_levels;
@@ -116,7 +116,7 @@ void run_info(const InfoSettings& s) {
     fmt::print("  subdivision levels {}{}\n", h.depth(), h.stop_reason.empty() ? "" : " (" + h.stop_reason + ")");
     for (int l = 0; l <= h.depth(); ++l)
       fmt::print("    level {}: {} vertices, {} edges, {} faces\n", l, h.levels[l].num_vertices,
-                 h.levels[l].edges.size(), h.levels[l].triangles.size());
+                 h.levels[l].num_edges, h.levels[l].triangles.size());
   }
   if (h.component_levels.size() > 1) fmt::print("  levels of each component {}\n", fmt::join(h.component_levels, ", "));
   if (r.isolated_vertices) fmt::print("  isolated vertices {}\n", r.isolated_vertices);

@@ -285,6 +285,7 @@ SubdivisionHierarchy recover_hierarchy(const TriangleMesh& mesh, const Hierarchy
     if (topo.edge_face_count[e] > 2)
       throw MeshError(fmt::format("edge ({}, {}) has more than two faces", topo.edges[e][0], topo.edges[e][1]));
   FaceComponents comps = face_components(topo);
+  const Index input_edges = topo.num_edges();
 
   // Each component's own depth, when there are several (the whole mesh gets the smallest).
   if (comps.count <= 1) {
@@ -335,6 +336,7 @@ SubdivisionHierarchy recover_hierarchy(const TriangleMesh& mesh, const Hierarchy
     level.num_vertices = static_cast<Index>(h.vertex_order.size());
     const MeshTopology level_topo = build_topology(level.triangles, level.num_vertices);
     level.edges = level_topo.edges;
+    level.num_edges = level_topo.num_edges();
     const CoarseLevel& step = steps[J - 1 - j];
     h.vertex_order.resize(std::size_t{level.num_vertices} + level_topo.num_edges(), kInvalidIndex);
     std::vector<Index> next(std::size_t{4} * level.triangles.size());
@@ -370,7 +372,9 @@ SubdivisionHierarchy recover_hierarchy(const TriangleMesh& mesh, const Hierarchy
     }
   HierarchyLevel& finest = h.levels[J];
   finest.num_vertices = static_cast<Index>(h.vertex_order.size());
-  finest.edges = build_topology(finest.triangles, finest.num_vertices).edges;
+  // E' = 2E + 3F for one 1-to-4 step: no adjacency of the finest level is needed.
+  finest.num_edges = J == 0 ? input_edges
+                            : 2 * h.levels[J - 1].num_edges + 3 * static_cast<Index>(h.levels[J - 1].triangles.size());
   h.face_order = std::move(canon_to_step);
 
   // The canonical finest level must be the input's faces (as vertex sets, in the same orientation).

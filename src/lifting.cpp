@@ -394,8 +394,11 @@ SubdivisionHierarchy hierarchy_from_base(const std::vector<Triangle>& base, Inde
     HierarchyLevel& L = h.levels[j];
     L.num_vertices = j == 0 ? base_vertices : h.levels[j - 1].num_vertices + static_cast<Index>(h.levels[j - 1].edges.size());
     const MeshTopology topo = build_topology(L.triangles, L.num_vertices);
-    L.edges = topo.edges;
-    if (j < levels) h.levels[j + 1].triangles = subdivide_1to4(L.triangles, L.num_vertices, topo).triangles;
+    L.num_edges = topo.num_edges();
+    if (j < levels) {
+      L.edges = topo.edges;
+      h.levels[j + 1].triangles = subdivide_1to4(L.triangles, L.num_vertices, topo).triangles;
+    }
   }
   const Index nv = h.levels[levels].num_vertices;
   h.vertex_order.resize(nv);

@@ -75,7 +75,8 @@ void expect_consistent(const SubdivisionHierarchy& h, const TriangleMesh& mesh) 
     const HierarchyLevel& f = h.levels[j + 1];
     EXPECT_EQ(f.triangles.size(), 4 * c.triangles.size());
     EXPECT_EQ(f.num_vertices, c.num_vertices + c.edges.size());          // V' = V + E
-    EXPECT_EQ(f.edges.size(), 2 * c.edges.size() + 3 * c.triangles.size());  // E' = 2E + 3F
+    EXPECT_EQ(f.num_edges, 2 * c.edges.size() + 3 * c.triangles.size());  // E' = 2E + 3F
+    EXPECT_EQ(c.num_edges, c.edges.size());
     const MeshTopology topo = build_topology(c.triangles, c.num_vertices);
     for (Index face = 0; face < f.triangles.size(); ++face) {
       const Triangle& parent = c.triangles[SubdivisionHierarchy::parent_face(face)];
@@ -95,6 +96,8 @@ void expect_consistent(const SubdivisionHierarchy& h, const TriangleMesh& mesh) 
       EXPECT_EQ(evens, slot == 3 ? 0 : 1);
     }
   }
+  EXPECT_EQ(h.levels[J].num_edges, build_topology(mesh).num_edges());
+  EXPECT_TRUE(h.levels[J].edges.empty());
   // The finest level is the input, face for face.
   for (Index f = 0; f < mesh.num_faces(); ++f) {
     Triangle a = h.levels[J].triangles[f];
@@ -134,7 +137,7 @@ TEST(Hierarchy, ShufflingChangesOnlyTheNumbering) {
   ASSERT_EQ(a.depth(), b.depth());
   for (int j = 0; j <= a.depth(); ++j) {
     EXPECT_EQ(a.levels[j].num_vertices, b.levels[j].num_vertices);
-    EXPECT_EQ(a.levels[j].edges.size(), b.levels[j].edges.size());
+    EXPECT_EQ(a.levels[j].num_edges, b.levels[j].num_edges);
     EXPECT_EQ(face_set(level_mesh(a, mesh, j)), face_set(level_mesh(b, other, j)));
   }
 }

@@ -267,6 +267,7 @@ TEST(Lifting, HierarchyFromBaseMatchesTheRecoveredOne) {
   for (int j = 0; j <= h.depth(); ++j) {
     EXPECT_EQ(r.levels[j].triangles, h.levels[j].triangles);
     EXPECT_EQ(r.levels[j].edges, h.levels[j].edges);
+    EXPECT_EQ(r.levels[j].num_edges, h.levels[j].num_edges);
     EXPECT_EQ(r.levels[j].num_vertices, h.levels[j].num_vertices);
   }
 }

@@ -25,8 +25,11 @@ struct HierarchyOptions {
 /// One level M^j of a hierarchy, in level-ordered vertex numbering.
 struct HierarchyLevel {
   std::vector<Triangle> triangles;               ///< #F_j faces; vertex ids < num_vertices
-  std::vector<std::array<Index, 2>> edges;       ///< #E_j edges, as numbered by build_topology(triangles)
-  Index num_vertices = 0;                        ///< V_j
+  /// #E_j edges as numbered by build_topology(triangles), for levels 0..J-1 (their edges carry the odd vertices
+  /// of the next level). Empty for the finest level J, which needs no list: see num_edges.
+  std::vector<std::array<Index, 2>> edges;
+  Index num_vertices = 0;  ///< V_j
+  Index num_edges = 0;     ///< E_j, at every level
 };
 
 /// A recovered subdivision hierarchy M^0 (base) ... M^J (the input connectivity).
