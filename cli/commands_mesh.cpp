@@ -228,7 +228,7 @@ void add_example_command(CLI::App& app) {
   cmd->add_option("--levels", s->options.levels, "Subdivision levels")->default_val(5)->check(CLI::Range(0, 10));
   cmd->add_option("--seed", s->options.seed, "Noise seed")->default_val(1);
   cmd->add_option("--roughness", s->options.roughness, "Noise amplitude in level edge lengths")
-      ->default_val(0.3)
+      ->default_val(0.5)
       ->check(CLI::NonNegativeNumber);
   cmd->callback([s] { run_example(*s); });
 }

@@ -7,6 +7,8 @@ add_library(rugosa
   hierarchy.cpp
   lifting.cpp
   wavelet_io.cpp
+  roughness.cpp
+  curvature.cpp
   examples.cpp
   io/io.cpp
   io/read_off.cpp

@@ -8,6 +8,7 @@
 #include <rugosa/subdivision.hpp>
 #include <rugosa/topology.hpp>
 
+#include <Eigen/Cholesky>
 #include <cmath>
 #include <numbers>
 
@@ -35,7 +36,9 @@ struct Shape {
   virtual ~Shape() = default;
   virtual Vec3 point(const Vec3& q) const = 0;
   virtual Vec3 normal(const Vec3& q) const = 0;
-  virtual Vec3 average(std::initializer_list<Vec3> qs) const = 0;  // parameter of the "middle" of the points
+  // Parameter of the shape's point nearest to the centroid of the points at these parameters: odd vertices are
+  // the projections of their edge midpoints, so a smooth region's midpoint details are normal to the surface.
+  virtual Vec3 average(std::initializer_list<Vec3> qs) const = 0;
   virtual bool rough(const Vec3& q) const = 0;
 };
 
@@ -72,7 +75,16 @@ struct TorusShape final : Shape {
     const double u = q.x(), v = q.y();
     return {std::cos(v) * std::cos(u), std::cos(v) * std::sin(u), std::sin(v)};
   }
-  Vec3 average(std::initializer_list<Vec3> qs) const override { return average_angles(qs, true); }
+  Vec3 average(std::initializer_list<Vec3> qs) const override {
+    Vec3 c = Vec3::Zero();
+    for (const Vec3& q : qs) c += point(q);
+    c /= static_cast<double>(qs.size());
+    const double u = std::atan2(c.y(), c.x());
+    const double v = std::atan2(c.z(), std::hypot(c.x(), c.y()) - R);
+    // Keep the angles continuous with the first parameter (the grid's parameters are not wrapped).
+    const Vec3& first = *qs.begin();
+    return {first.x() + wrap(u - first.x()), first.y() + wrap(v - first.y()), 0.0};
+  }
   bool rough(const Vec3& q) const override { return std::cos(q.x()) > 0.2; }  // a sector of the ring
 };
 
@@ -87,7 +99,23 @@ struct PatchShape final : Shape {
     const double fv = h * kPi * std::sin(kPi * q.x()) * std::cos(kPi * q.y());
     return Vec3(-fu, -fv, 1.0).normalized();
   }
-  Vec3 average(std::initializer_list<Vec3> qs) const override { return average_angles(qs, false); }
+  Vec3 average(std::initializer_list<Vec3> qs) const override {
+    Vec3 c = Vec3::Zero();
+    for (const Vec3& q : qs) c += point(q);
+    c /= static_cast<double>(qs.size());
+    Vec3 q = average_angles(qs, false);
+    for (int it = 0; it < 8; ++it) {  // Gauss-Newton on |S(u, v) - c|^2
+      const double fu = h * kPi * std::cos(kPi * q.x()) * std::sin(kPi * q.y()) + 0.1;
+      const double fv = h * kPi * std::sin(kPi * q.x()) * std::cos(kPi * q.y());
+      const Vec3 su(1, 0, fu), sv(0, 1, fv), r = point(q) - c;
+      Eigen::Matrix2d a;
+      a << su.dot(su), su.dot(sv), su.dot(sv), sv.dot(sv);
+      const Eigen::Vector2d step = a.ldlt().solve(Eigen::Vector2d(su.dot(r), sv.dot(r)));
+      q.x() -= step.x();
+      q.y() -= step.y();
+    }
+    return q;
+  }
   bool rough(const Vec3& q) const override {
     return (q.x() - 0.62) * (q.x() - 0.62) + (q.y() - 0.42) * (q.y() - 0.42) < 0.28 * 0.28;
   }
@@ -142,6 +170,7 @@ Example make_example(ExampleShape kind, const ExampleOptions& options) {
   if (options.levels < 0 || options.levels > 10)
     throw InvalidArgument("example levels must be in 0..10, got " + std::to_string(options.levels));
   if (!(options.roughness >= 0.0)) throw InvalidArgument("example roughness must be >= 0");
+  if (!(options.tangential >= 0.0)) throw InvalidArgument("example tangential noise must be >= 0");
 
   SphereShape sphere;
   TorusShape torus;
@@ -170,7 +199,15 @@ Example make_example(ExampleShape kind, const ExampleOptions& options) {
       const Index m = step.num_even + e;
       const Vec3 q = shape.average({params[topo.edges[e][0]], params[topo.edges[e][1]]});
       Vec3 x = shape.point(q);
-      if (shape.rough(q)) x += amplitude * noise(options.seed, m) * shape.normal(q);
+      if (shape.rough(q)) {
+        // Along the normal, plus a tangential part in a seeded direction.
+        const Vec3 n = shape.normal(q);
+        const Vec3 t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+        const double phi = kPi * noise(options.seed ^ 0x5bd1e995ULL, m);
+        x += amplitude * (noise(options.seed, m) * n +
+                          options.tangential * noise(options.seed ^ 0x27d4eb2fULL, m) *
+                              (std::cos(phi) * t1 + std::sin(phi) * t2));
+      }
       params.push_back(q);
       mesh.positions.push_back(x);
     }

@@ -8,6 +8,7 @@ add_executable(rugosa_tests
   test_examples.cpp
   test_hierarchy.cpp
   test_lifting.cpp
+  test_roughness.cpp
   test_cli.cpp
   test_cgal_data.cpp
 )

@@ -255,6 +255,42 @@ TEST_F(Cli, FilterKeepsTheLargestCoefficients) {
   EXPECT_EQ(run("filter \"" + mesh.string() + "\" -o \"" + out.string() + "\"").code, 2);  // neither option
 }
 
+TEST_F(Cli, RoughnessWritesScalarsColoursAndDistributions) {
+  double mean_log_norm[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    const fs::path mesh = dir_ / ("sphere" + std::to_string(k) + ".ply");
+    const std::string rough = k == 0 ? "0.2" : "1.0";
+    ASSERT_EQ(run("example sphere --levels 4 --roughness " + rough + " -o \"" + mesh.string() + "\"").code, 0);
+    const fs::path out = dir_ / ("rough" + std::to_string(k));
+    const CliResult r = run("roughness \"" + mesh.string() + "\" -o \"" + out.string() + "\"");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+    ASSERT_EQ(summary["levels"].size(), 4u);  // analysis levels 0..3 of a 4-level mesh
+    for (int j = 0; j < 4; ++j) {
+      const fs::path level = out / ("level" + std::to_string(j));
+      const std::string ply = slurp(level / "roughness.ply");
+      for (const char* name : {"norm", "log_norm", "angle_half", "angle_full", "kmin", "kmax", "curvature_deviation",
+                               "smoothing_difference"})
+        EXPECT_NE(ply.find(std::string("property float ") + name + "\n"), std::string::npos) << name;
+      EXPECT_NE(ply.find("property uchar red"), std::string::npos);
+      EXPECT_EQ(rugosa::read_mesh(level / "roughness.ply").mesh.num_faces(), 20u << (2 * j));
+      const std::string csv = slurp(level / "distributions.csv");
+      EXPECT_EQ(csv.rfind("measure,scope,bin,low,high,count\n", 0), 0u);
+      EXPECT_NE(csv.find("log_norm,edge,31,"), std::string::npos);
+      EXPECT_NE(slurp(level / "distributions.svg").find("<svg"), std::string::npos);
+    }
+    mean_log_norm[k] = summary["levels"][3]["measures"]["log_norm"]["mean"].get<double>();
+  }
+  EXPECT_GT(mean_log_norm[1], mean_log_norm[0]);  // the rougher copy is rougher
+  const fs::path mesh = dir_ / "sphere0.ply";
+  CliResult bad = run("roughness \"" + mesh.string() + "\" -o \"" + (dir_ / "x").string() + "\" --level 4");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.err, "rugosa: error: --level 4: the mesh has analysis levels 0 to 3 (or all)\n");
+  bad = run("roughness \"" + mesh.string() + "\" -o \"" + (dir_ / "x").string() + "\" --measures fractal");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_FALSE(fs::exists(dir_ / "x"));
+}
+
 TEST_F(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(run("").code, 2);
   EXPECT_EQ(run("frobnicate").code, 2);

@@ -26,7 +26,10 @@ std::vector<std::string> example_shape_names();
 struct ExampleOptions {
   int levels = 5;           ///< rounds of 1-to-4 subdivision over the base mesh (0..10)
   std::uint64_t seed = 1;   ///< seeds the noise: same seed, same mesh, on every platform
-  double roughness = 0.3;   ///< noise amplitude in units of the level's mean edge length (0 = smooth)
+  double roughness = 0.5;   ///< noise amplitude in units of the level's mean edge length (0 = smooth)
+  /// Tangential part of the noise, relative to the normal part: real rough surfaces are not displaced along the
+  /// normal only, and the polar-angle measures need a direction to see.
+  double tangential = 0.5;
 };
 
 /// A built-in example and its ground truth.
@@ -39,8 +42,9 @@ struct Example {
 };
 
 /// Builds an example: `levels` rounds of 1-to-4 subdivision in which every new vertex is placed on the smooth
-/// shape and, inside a fixed rough region, displaced along the normal by uniform noise of amplitude
-/// `roughness` x the level's mean edge length. Every wavelet level therefore sees the noise.
+/// shape and, inside a fixed rough region, displaced by uniform noise of amplitude `roughness` x the level's
+/// mean edge length along the normal (and `tangential` times that in a random tangent direction). Every
+/// wavelet level therefore sees the noise.
 /// \throw InvalidArgument for levels outside 0..10 or negative roughness.
 Example make_example(ExampleShape shape, const ExampleOptions& options = {});
 

@@ -1,0 +1,126 @@
+#pragma once
+/// \file roughness.hpp
+/// Roughness measures on every level M^j of a wavelet analysis (Roudet et al. 2007, section 3.3.1), next to the
+/// curvature-based measures they are compared with.
+///
+/// Wavelet measures live on the edges of M^j (one coefficient gamma_e per edge):
+/// - norm        ||gamma_e|| / l, with l the mean edge length of the input mesh M^J (scale-invariant);
+/// - log_norm    ln(1 + s ||gamma_e|| / l), s = the stretch factor (default 5, the paper's "x5");
+/// - angle_full  the polar angle between gamma_e and the normal n_e of M^j at the edge (the normalised sum of
+///               its two face normals), in [0, pi]: outward details near 0, inward near pi;
+/// - angle_half  the same folded to [0, pi/2] (direction-blind).
+/// Per vertex, a measure is the mean over the vertex's edges in M^j. Comparison measures on M^j: kmin, kmax
+/// (Cohen-Steiner & Morvan curvature tensors), curvature_deviation (Lavoue's local standard deviation of
+/// curvature), smoothing_difference (angle between the normals of M^j and of a Laplacian-smoothed copy).
+/// Finally every measure is normalised per level to [0, 1] by min-max scaling (normalize_min_max()).
+
+#include <rugosa/hierarchy.hpp>
+#include <rugosa/lifting.hpp>
+#include <rugosa/mesh.hpp>
+#include <rugosa/topology.hpp>
+
+#include <span>
+#include <string>
+#include <vector>
+
+namespace rugosa {
+
+/// The measures rugosa computes, by their file and CLI names.
+enum class Measure { Norm, LogNorm, AngleHalf, AngleFull, KMin, KMax, CurvatureDeviation, SmoothingDifference };
+
+/// "norm", "log_norm", "angle_half", "angle_full", "kmin", "kmax", "curvature_deviation", "smoothing_difference".
+const char* measure_name(Measure m);
+/// \throw InvalidArgument for an unknown name.
+Measure parse_measure(const std::string& name);
+/// All measures, in the order above.
+std::vector<Measure> all_measures();
+/// True for the four measures made from wavelet coefficients.
+bool is_wavelet_measure(Measure m);
+
+/// The four wavelet measures on the edges of M^j.
+struct WaveletEdgeMeasures {
+  std::vector<double> norm, log_norm, angle_half, angle_full;  ///< #E_j each
+};
+
+/// Wavelet measures of level j. `level` is M^j (positions of its vertices), `coefficients` its #E_j details
+/// (edge e of build_topology(level)), `length_scale` the l above, `stretch` the s above.
+WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshTopology& topology,
+                                          std::span<const Vec3> coefficients, double length_scale,
+                                          double stretch = 5.0);
+
+/// Mean over each vertex's edges of a per-edge value (0 for a vertex without edges).
+std::vector<double> edge_to_vertex_mean(const MeshTopology& topology, std::span<const double> edge_values);
+
+/// Min-max scaling to [0, 1]; all zeros when the values are constant.
+std::vector<double> normalize_min_max(std::span<const double> values);
+
+/// Options of curvature_tensors().
+struct CurvatureOptions {
+  /// Radius of the geodesic ball, in units of the mesh's mean edge length; 0 uses the 1-ring.
+  double radius = 3.0;
+};
+
+/// Principal curvatures and directions per vertex.
+struct CurvatureTensors {
+  std::vector<double> kmin, kmax;      ///< kmin <= kmax; positive where convex (outward normals)
+  std::vector<Vec3> dir_min, dir_max;  ///< unit principal directions
+};
+
+/// Curvature tensors after Cohen-Steiner & Morvan (2003): T(v) = 1/|B| sum_e beta(e) |e cap B| e e^T over the
+/// edges in a neighbourhood B of v (beta the signed dihedral angle); the eigenvector closest to the vertex normal
+/// is dropped, and the other two eigenvalues are the principal curvatures, with swapped directions.
+/// \pre manifold mesh.
+CurvatureTensors curvature_tensors(const TriangleMesh& mesh, const MeshTopology& topology,
+                                   const CurvatureOptions& options = {});
+
+/// Options of curvature_deviation(): Lavoue's MSDM parameters, as fractions of the mesh size (MSDM's largest
+/// bounding-box side, here the diameter 2 max |x - centroid| so that rotations change nothing).
+struct DeviationOptions {
+  double window = 0.015;       ///< radius h of the window
+  double gaussian = 0.008;     ///< sigma of the Gaussian weights
+  double min_edges = 3.0;      ///< the window is at least this many mean edge lengths (coarse levels)
+};
+
+/// Lavoue's roughness: for each vertex, the Gaussian-weighted standard deviation of the mean curvature
+/// C = (|kmin| + |kmax|) / 2 x maxdim over the vertices within the window (MSDM, SPIE 2006).
+std::vector<double> curvature_deviation(const TriangleMesh& mesh, const MeshTopology& topology,
+                                        const CurvatureTensors& curvature, const DeviationOptions& options = {});
+
+/// Options of smoothing_difference().
+struct SmoothingOptions {
+  int iterations = 10;  ///< Laplacian (umbrella) iterations
+  double step = 0.5;    ///< lambda of x <- x + lambda (mean of neighbours - x)
+};
+
+/// Angle (radians) between the area-weighted vertex normals of the mesh and of a Laplacian-smoothed copy.
+std::vector<double> smoothing_difference(const TriangleMesh& mesh, const MeshTopology& topology,
+                                         const SmoothingOptions& options = {});
+
+/// Area-weighted vertex normals (unit; zero for a vertex in no face).
+std::vector<Vec3> vertex_normals(const TriangleMesh& mesh);
+
+/// Options of level_roughness().
+struct RoughnessOptions {
+  double stretch = 5.0;  ///< the log_norm stretch factor
+  CurvatureOptions curvature;
+  DeviationOptions deviation;
+  SmoothingOptions smoothing;
+};
+
+/// Every requested measure on level j (0 <= j < J) of an analysis.
+struct LevelRoughness {
+  int level = 0;
+  TriangleMesh mesh;                           ///< M^j (level-ordered vertices)
+  std::vector<Measure> measures;
+  std::vector<std::vector<double>> edge;       ///< [measure][e] for wavelet measures (empty for the others)
+  std::vector<std::vector<double>> vertex;     ///< [measure][v], raw per-vertex values
+  std::vector<std::vector<double>> normalized; ///< [measure][v] in [0, 1]
+};
+
+/// Computes the measures of level j from an analysis of the mesh `input` (input order) with hierarchy h.
+/// \throw InvalidArgument for a level outside 0..J-1.
+LevelRoughness level_roughness(const SubdivisionHierarchy& h, const TriangleMesh& input,
+                               const WaveletDecomposition& decomposition, int j,
+                               const std::vector<Measure>& measures, const RoughnessOptions& options = {});
+
+}  // namespace rugosa
