@@ -119,6 +119,7 @@ void run_roughness(const RoughnessSettings& s) {
   RoughnessOptions options;
   options.stretch = s.stretch;
   options.curvature.radius = s.radius;
+  options.length_scale = mean_half_edge_length(file.mesh);
 
   const std::filesystem::path tmp = scratch_folder_for(s.dir);
   try {

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# README command 1: set up, build (Release) and run rugosa's main job on a built-in example.
+# README command 1: set up, build (Release) and run rugosa's main job (the segmentation pipeline) on a built-in
+# example, with the intermediate results next to it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh --no-tests > /dev/null
@@ -9,5 +10,15 @@ mkdir -p "$out"
 $rugosa example sphere --levels 5 --seed 1 -o "$out/sphere.ply"
 $rugosa info "$out/sphere.ply" | tee "$out/info.txt"
 $rugosa info --json "$out/sphere.ply" > "$out/info.json"
+$rugosa analyze "$out/sphere.ply" -o "$out/wavelets"
+$rugosa roughness "$out/sphere.ply" -o "$out/roughness"
+$rugosa segment "$out/sphere.ply" -o "$out/segmentation"
 echo
-echo "results in $(pwd)/$out: sphere.ply (the example), sphere.truth.seg (its rough faces), info.txt, info.json"
+echo "results in $(pwd)/$out:"
+echo "  sphere.ply, sphere.truth.seg   the example and its rough faces (1) / smooth faces (0)"
+echo "  info.txt, info.json            counts, topology and subdivision levels"
+echo "  wavelets/                      the lifting-scheme analysis (summary.json: coefficient norms per level)"
+echo "  roughness/level<j>/            roughness.ply (open in MeshLab: per-vertex scalars and colours),"
+echo "                                 distributions.svg (histograms of every measure)"
+echo "  segmentation/                  the main result: level<j>/mesh.ply (regions coloured, 'label' per face),"
+echo "                                 labels.seg, labels-on-input.seg; input-segmented.ply; summary.json"

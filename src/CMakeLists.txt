@@ -9,6 +9,8 @@ add_library(rugosa
   wavelet_io.cpp
   roughness.cpp
   curvature.cpp
+  segmentation.cpp
+  segment.cpp
   examples.cpp
   io/io.cpp
   io/read_off.cpp

@@ -45,13 +45,15 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
   m.log_norm.resize(n);
   m.angle_half.resize(n);
   m.angle_full.resize(n);
+  std::vector<Vec3> face_normals(level.num_faces());  // each face serves three edges
+  for (Index f = 0; f < level.num_faces(); ++f) face_normals[f] = face_normal(level, f);
   for (Index e = 0; e < n; ++e) {
     const Vec3& g = coefficients[e];
     const double len = g.norm();
     m.norm[e] = len / length_scale;
     m.log_norm[e] = std::log1p(stretch * len / length_scale);
-    Vec3 normal = face_normal(level, topo.edge_faces[e][0]);
-    if (topo.edge_faces[e][1] != kInvalidIndex) normal += face_normal(level, topo.edge_faces[e][1]);
+    Vec3 normal = face_normals[topo.edge_faces[e][0]];
+    if (topo.edge_faces[e][1] != kInvalidIndex) normal += face_normals[topo.edge_faces[e][1]];
     const double nn = normal.norm();
     if (len <= 1e-12 * length_scale || nn == 0) {
       m.angle_half[e] = m.angle_full[e] = 0.0;  // no direction to measure
@@ -63,6 +65,13 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
     m.angle_half[e] = std::atan2(across, std::abs(along));
   }
   return m;
+}
+
+double mean_half_edge_length(const TriangleMesh& mesh) {
+  double sum = 0;
+  for (const Triangle& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) sum += (mesh.positions[t[k]] - mesh.positions[t[(k + 1) % 3]]).norm();
+  return mesh.num_faces() ? sum / (3.0 * mesh.num_faces()) : 0.0;
 }
 
 std::vector<double> edge_to_vertex_mean(const MeshTopology& topo, std::span<const double> values) {
@@ -99,12 +108,7 @@ LevelRoughness level_roughness(const SubdivisionHierarchy& h, const TriangleMesh
   out.mesh.positions = d.approximations[j];
   const MeshTopology topo = build_topology(out.mesh);
 
-  double length_scale = 0;  // mean edge length of the input
-  {
-    const MeshTopology t = build_topology(input);
-    for (const auto& e : t.edges) length_scale += (input.positions[e[0]] - input.positions[e[1]]).norm();
-    length_scale /= std::max<Index>(t.num_edges(), 1);
-  }
+  const double length_scale = options.length_scale > 0 ? options.length_scale : mean_half_edge_length(input);
   bool need_wavelet = false, need_curvature = false;
   for (Measure m : measures) {
     need_wavelet |= is_wavelet_measure(m);

@@ -9,6 +9,7 @@ add_executable(rugosa_tests
   test_hierarchy.cpp
   test_lifting.cpp
   test_roughness.cpp
+  test_segmentation.cpp
   test_cli.cpp
   test_cgal_data.cpp
 )

@@ -291,6 +291,44 @@ TEST_F(Cli, RoughnessWritesScalarsColoursAndDistributions) {
   EXPECT_FALSE(fs::exists(dir_ / "x"));
 }
 
+TEST_F(Cli, SegmentWritesEveryLevelAndTheInputColoured) {
+  const fs::path mesh = dir_ / "patch.ply";
+  ASSERT_EQ(run("example patch --levels 4 -o \"" + mesh.string() + "\"").code, 0);
+  const fs::path out = dir_ / "seg";
+  const CliResult r = run("segment \"" + mesh.string() + "\" -o \"" + out.string() + "\" --regions 3");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(summary["subdivision_levels"], 4);
+  EXPECT_EQ(summary["parameters"]["regions"], 3);
+  EXPECT_EQ(summary["parameters"]["color_level"], 2);  // J - 2, the paper's choice
+  ASSERT_EQ(summary["levels"].size(), 4u);
+  const auto input = rugosa::read_mesh(mesh).mesh;
+  for (int j = 0; j < 4; ++j) {
+    const auto& l = summary["levels"][j];
+    EXPECT_EQ(l["faces"], 32 << (2 * j));
+    EXPECT_LE(l["regions"].get<int>(), 3);
+    std::size_t faces = 0;
+    for (const auto& region : l["region_list"]) faces += region["faces"].get<std::size_t>();
+    EXPECT_EQ(faces, l["faces"].get<std::size_t>());
+    const fs::path level = out / ("level" + std::to_string(j));
+    EXPECT_EQ(rugosa::read_labels(level / "labels.seg").size(), std::size_t(32) << (2 * j));
+    const auto on_input = rugosa::read_labels(level / "labels-on-input.seg");
+    EXPECT_EQ(on_input.size(), input.num_faces());
+    for (int label : on_input) EXPECT_LT(label, l["regions"].get<int>());
+    const std::string ply = slurp(level / "mesh.ply");
+    EXPECT_NE(ply.find("property int label"), std::string::npos);
+    EXPECT_NE(ply.find("property uchar red"), std::string::npos);
+  }
+  EXPECT_EQ(rugosa::read_mesh(out / "input-segmented.ply").mesh.num_faces(), input.num_faces());
+  const fs::path tetra = dir_ / "tetra.off";
+  std::ofstream(tetra) << "OFF\n4 4 0\n1 1 1\n1 -1 -1\n-1 1 -1\n-1 -1 1\n3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n";
+  const CliResult bad = run("segment \"" + tetra.string() + "\" -o \"" + (dir_ / "t").string() + "\"");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("0 subdivision levels"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("remesh"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "t"));
+}
+
 TEST_F(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(run("").code, 2);
   EXPECT_EQ(run("frobnicate").code, 2);

@@ -4,7 +4,8 @@
 /// curvature-based measures they are compared with.
 ///
 /// Wavelet measures live on the edges of M^j (one coefficient gamma_e per edge):
-/// - norm        ||gamma_e|| / l, with l the mean edge length of the input mesh M^J (scale-invariant);
+/// - norm        ||gamma_e|| / l, with l the mean edge length of the input mesh M^J (mean_half_edge_length();
+///               scale-invariant);
 /// - log_norm    ln(1 + s ||gamma_e|| / l), s = the stretch factor (default 5, the paper's "x5");
 /// - angle_full  the polar angle between gamma_e and the normal n_e of M^j at the edge (the normalised sum of
 ///               its two face normals), in [0, pi]: outward details near 0, inward near pi;
@@ -99,9 +100,14 @@ std::vector<double> smoothing_difference(const TriangleMesh& mesh, const MeshTop
 /// Area-weighted vertex normals (unit; zero for a vertex in no face).
 std::vector<Vec3> vertex_normals(const TriangleMesh& mesh);
 
+/// Mean length of the faces' edges, each face counting its three (an interior edge counts twice, a boundary
+/// edge once): the mean edge length of a closed mesh, in one pass without adjacency.
+double mean_half_edge_length(const TriangleMesh& mesh);
+
 /// Options of level_roughness().
 struct RoughnessOptions {
-  double stretch = 5.0;  ///< the log_norm stretch factor
+  double stretch = 5.0;       ///< the log_norm stretch factor
+  double length_scale = 0.0;  ///< the l of the norm measures; 0: mean_half_edge_length(input)
   CurvatureOptions curvature;
   DeviationOptions deviation;
   SmoothingOptions smoothing;

@@ -1,0 +1,165 @@
+// rugosa segment: the whole pipeline, one segmentation per analysis level, carried to the input mesh.
+
+#include "commands.hpp"
+
+#include <rugosa/errors.hpp>
+#include <rugosa/io.hpp>
+#include <rugosa/segment.hpp>
+#include <rugosa/validation.hpp>
+#include <rugosa/wavelet_io.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <fmt/format.h>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+namespace rugosa::cli {
+namespace {
+
+struct SegmentSettings {
+  std::string mesh, dir, level = "all", predict = "midpoint", update = "none";
+  std::vector<std::string> features = {"log_norm", "angle_half"};
+  std::vector<double> weights;
+  int clusters = 2, regions = 10, color_level = -1;
+  std::uint64_t seed = 1;
+  double threshold = -1;
+  bool auto_threshold = false;
+};
+
+void run_segment(const SegmentSettings& s) {
+  const auto start = std::chrono::steady_clock::now();
+  const MeshFile file = read_mesh(s.mesh);
+  const double seconds_read = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const ValidationReport report = validate(file.mesh);
+  if (!report.manifold()) throw MeshError(s.mesh + ": not a manifold triangle mesh: " + report.first_problem);
+  SegmentOptions o;
+  o.lifting.predict = parse_prediction(s.predict);
+  o.lifting.update = parse_update(s.update);
+  for (const auto& f : s.features) o.features.push_back(parse_measure(f));
+  o.features.erase(o.features.begin(), o.features.begin() + 2);  // drop the defaults the vector started with
+  o.weights = s.weights;
+  o.kmeans.clusters = s.clusters;
+  o.kmeans.seed = s.seed;
+  o.merge.target_regions = s.regions;
+  o.merge.threshold = s.threshold;
+  o.merge.automatic_threshold = s.auto_threshold;
+  if (s.level != "all") {
+    try {
+      o.levels = {std::stoi(s.level)};
+    } catch (...) {
+      throw InvalidArgument("--level must be a level number or all, not '" + s.level + "'");
+    }
+  }
+  const bool verbose = file.mesh.num_faces() >= 100000;
+  if (verbose) std::fprintf(stderr, "rugosa: segmenting %u faces...\n", file.mesh.num_faces());
+  Segmentation seg;
+  try {
+    seg = segment(file.mesh, o);
+  } catch (const MeshError& e) {
+    throw MeshError(s.mesh + ": " + e.what() + "; remesh it into a semi-regular mesh first");
+  }
+  const int J = seg.hierarchy.depth();
+  int color_level = s.color_level >= 0 ? s.color_level : std::max(0, J - 2);
+  bool have_color_level = false;
+  for (const auto& L : seg.levels) have_color_level |= L.level == color_level;
+  if (!have_color_level) color_level = seg.levels.back().level;
+
+  const std::filesystem::path tmp = scratch_folder_for(s.dir);
+  try {
+    nlohmann::ordered_json summary;
+    summary["input"] = s.mesh;
+    summary["faces"] = file.mesh.num_faces();
+    summary["subdivision_levels"] = J;
+    summary["parameters"] = {{"predict", s.predict}, {"update", s.update}, {"features", s.features},
+                             {"weights", s.weights}, {"clusters", s.clusters}, {"regions", s.regions},
+                             {"threshold", s.threshold}, {"auto_threshold", s.auto_threshold}, {"seed", s.seed},
+                             {"color_level", color_level}};
+    summary["seconds"] = {{"read", seconds_read}, {"hierarchy", seg.seconds_hierarchy}, {"analysis", seg.seconds_analysis}};
+    nlohmann::ordered_json levels = nlohmann::ordered_json::array();
+    for (const LevelSegmentation& L : seg.levels) {
+      const std::filesystem::path ldir = tmp / fmt::format("level{}", L.level);
+      std::filesystem::create_directories(ldir);
+      const MeshTopology topo = build_topology(L.mesh);
+      const auto colors = region_colors(topo, L.merged.regions, s.seed);
+      MeshAttributes a;
+      std::vector<std::int32_t> labels(L.merged.regions.face_region.begin(), L.merged.regions.face_region.end());
+      for (int r : labels) a.face_colors.push_back(colors[r]);
+      a.face_integers.push_back({"label", labels});
+      write_mesh(ldir / "mesh.ply", L.mesh, a);
+      write_labels(ldir / "labels.seg", labels);
+      write_labels(ldir / "labels-on-input.seg",
+                   std::vector<std::int32_t>(L.labels_on_input.begin(), L.labels_on_input.end()));
+      if (L.level == color_level) {
+        MeshAttributes in;
+        for (int r : L.labels_on_input) in.face_colors.push_back(colors[r]);
+        in.face_integers.push_back({"label", std::vector<std::int32_t>(L.labels_on_input.begin(), L.labels_on_input.end())});
+        write_mesh(tmp / "input-segmented.ply", file.mesh, in);
+      }
+      // Per region: faces, area, mean roughness (the mean of the first feature over its faces' vertices).
+      const int R = L.merged.regions.count;
+      std::vector<std::size_t> faces(R, 0);
+      std::vector<double> area(R, 0.0), rough(R, 0.0);
+      for (Index f = 0; f < L.mesh.num_faces(); ++f) {
+        const int r = L.merged.regions.face_region[f];
+        ++faces[r];
+        area[r] += face_area(L.mesh, f);
+        for (Index v : L.mesh.triangles[f]) rough[r] += L.features.row(v)[0] / 3.0;
+      }
+      nlohmann::ordered_json regions = nlohmann::ordered_json::array();
+      for (int r = 0; r < R; ++r)
+        regions.push_back({{"label", r}, {"faces", faces[r]}, {"area", area[r]}, {"mean_roughness", rough[r] / faces[r]}});
+      levels.push_back({{"level", L.level},
+                        {"faces", L.mesh.num_faces()},
+                        {"clusters", L.clustering.count},
+                        {"grown_regions", L.grown.count},
+                        {"regions", R},
+                        {"threshold_used", L.merged.threshold_used},
+                        {"seconds", {{"features", L.seconds_features}, {"kmeans", L.seconds_kmeans},
+                                     {"growing", L.seconds_growing}, {"merging", L.seconds_merging}}},
+                        {"region_list", regions}});
+      if (verbose)
+        std::fprintf(stderr, "rugosa: level %d: %d clusters, %d regions\n", L.level, L.clustering.count, R);
+    }
+    summary["levels"] = levels;
+    summary["seconds"]["total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    write_file_atomic(tmp / "summary.json", summary.dump(2) + "\n");
+    move_files_into(tmp, s.dir);
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove_all(tmp, ec);
+    throw;
+  }
+  fmt::print("{}: {} levels segmented into {}; input coloured by level {} in {}/input-segmented.ply\n", s.mesh,
+             seg.levels.size(), s.dir, color_level, s.dir);
+  for (const auto& L : seg.levels)
+    fmt::print("  level {}: {} faces, {} clusters, {} regions\n", L.level, L.mesh.num_faces(), L.clustering.count,
+               L.merged.regions.count);
+}
+
+}  // namespace
+
+void add_segment_command(CLI::App& app) {
+  auto s = std::make_shared<SegmentSettings>();
+  CLI::App* cmd = app.add_subcommand("segment", "Roughness segmentation of every level of a semi-regular mesh");
+  cmd->add_option("mesh", s->mesh, "Semi-regular mesh")->required();
+  cmd->add_option("-o,--output", s->dir, "Output folder")->required();
+  cmd->add_option("--clusters", s->clusters, "K of K-means")->default_val(2)->check(CLI::Range(1, 64));
+  cmd->add_option("--regions", s->regions, "Target number of regions after merging")->default_val(10)->check(CLI::Range(1, 1 << 30));
+  cmd->add_option("--level", s->level, "Analysis level to segment (0 = base) or all")->default_val("all");
+  cmd->add_option("--features", s->features, "Per-vertex features (norm log_norm angle_half angle_full kmin kmax "
+                                             "curvature_deviation smoothing_difference)")
+      ->delimiter(',');
+  cmd->add_option("--weights", s->weights, "One weight per feature")->delimiter(',');
+  cmd->add_option("--predict", s->predict, "Prediction of the analysis")
+      ->check(CLI::IsMember({"midpoint", "butterfly", "zorin", "compact"}))
+      ->default_val("midpoint");
+  cmd->add_option("--update", s->update, "Update of the analysis")->check(CLI::IsMember({"none", "mean", "lsq"}))->default_val("none");
+  cmd->add_option("--seed", s->seed, "Seed of k-means++ and of the colours")->default_val(1);
+  cmd->add_option("--threshold", s->threshold, "Stop merging when the smallest D_ij exceeds this")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--auto-threshold", s->auto_threshold, "Threshold from the D_ij distribution (median + 2 MAD)");
+  cmd->add_option("--color-level", s->color_level, "Level whose segmentation colours input-segmented.ply (default J-2)");
+  cmd->callback([s] { run_segment(*s); });
+}
+
+}  // namespace rugosa::cli

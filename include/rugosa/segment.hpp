@@ -1,0 +1,49 @@
+#pragma once
+/// \file segment.hpp
+/// The whole pipeline on one mesh: hierarchy, lifting analysis, roughness features, K-means, region growing and
+/// merging, for every analysis level, with the labels carried to the input mesh through the face hierarchy.
+
+#include <rugosa/hierarchy.hpp>
+#include <rugosa/lifting.hpp>
+#include <rugosa/roughness.hpp>
+#include <rugosa/segmentation.hpp>
+
+#include <vector>
+
+namespace rugosa {
+
+/// Options of segment().
+struct SegmentOptions {
+  LiftingOptions lifting;  ///< default: midpoint, no update (the paper's choice)
+  /// Per-vertex features for K-means, normalised per level; default: the paper's log-norm and polar angle.
+  std::vector<Measure> features = {Measure::LogNorm, Measure::AngleHalf};
+  std::vector<double> weights;  ///< one per feature (default 1 each)
+  KMeansOptions kmeans;
+  MergeOptions merge;
+  RoughnessOptions roughness;
+  std::vector<int> levels;  ///< analysis levels to segment (default: all, 0..J-1)
+};
+
+/// The segmentation of one level M^j.
+struct LevelSegmentation {
+  int level = 0;
+  TriangleMesh mesh;                 ///< M^j (level-ordered vertices, canonical faces)
+  Features features;                 ///< the weighted, normalised features of M^j's vertices
+  Clustering clustering;
+  Regions grown;                     ///< after region growing
+  MergeResult merged;                ///< after merging: the final regions
+  std::vector<int> labels_on_input;  ///< the final region of every input face, in input face order
+  double seconds_features = 0, seconds_kmeans = 0, seconds_growing = 0, seconds_merging = 0;
+};
+
+/// The pipeline's result.
+struct Segmentation {
+  SubdivisionHierarchy hierarchy;
+  std::vector<LevelSegmentation> levels;
+  double seconds_hierarchy = 0, seconds_analysis = 0;
+};
+
+/// Runs the pipeline. \throw MeshError when the mesh has no subdivision level; InvalidArgument for bad options.
+Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options = {});
+
+}  // namespace rugosa

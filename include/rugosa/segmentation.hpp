@@ -1,0 +1,87 @@
+#pragma once
+/// \file segmentation.hpp
+/// Roughness segmentation of one level M^j (Roudet et al. 2007, sections 3.3.2-3.3.3, after Lavoue, Dupont &
+/// Baskurt 2005): K-means on per-vertex roughness features, region growing from seed triangles, region merging
+/// on a region adjacency graph.
+
+#include <rugosa/mesh.hpp>
+#include <rugosa/topology.hpp>
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace rugosa {
+
+/// Per-vertex feature vectors: row v holds the `dimension` features of vertex v.
+struct Features {
+  std::vector<double> values;  ///< #V x dimension, row major
+  int dimension = 0;
+  Index size() const noexcept { return dimension ? static_cast<Index>(values.size() / dimension) : 0; }
+  std::span<const double> row(Index v) const noexcept { return {values.data() + std::size_t{v} * dimension, std::size_t(dimension)}; }
+};
+
+/// Options of kmeans().
+struct KMeansOptions {
+  int clusters = 2;           ///< K (the paper: 2 separates smooth from rough)
+  std::uint64_t seed = 1;     ///< k-means++ seeding
+  int max_iterations = 200;
+  double merge_distance = 0.1;  ///< clusters whose centroids are closer than this merge (regularisation)
+  double min_fraction = 0.01;   ///< clusters holding fewer vertices than this fraction dissolve into the nearest
+};
+
+/// A clustering of the vertices.
+struct Clustering {
+  std::vector<int> label;                    ///< #V cluster ids in 0..count-1, ordered by the first feature's centroid
+  std::vector<std::vector<double>> centroid; ///< count centroids
+  int count = 0;
+  int iterations = 0;
+};
+
+/// Deterministic K-means (k-means++ seeding from `seed` over the points in sorted order, so the vertex numbering
+/// does not matter; Lloyd iterations until no label changes), then the
+/// regularisation: merge clusters closer than merge_distance, dissolve those below min_fraction, re-assign.
+/// Clusters are numbered by increasing first feature (so cluster 0 is the smoothest for roughness features).
+/// \throw InvalidArgument for clusters < 1 or an empty feature set.
+Clustering kmeans(const Features& features, const KMeansOptions& options = {});
+
+/// Faces labelled by connected regions.
+struct Regions {
+  std::vector<int> face_region;  ///< #F region ids in 0..count-1, numbered by first face
+  int count = 0;
+};
+
+/// Region growing: connected sets of seed faces (all three vertices in one cluster) of the same cluster become
+/// regions; the other faces are then given, frontier by frontier, to the adjacent region whose mean feature is
+/// closest to the face's (the mean of its vertices' features), ties to the larger region. Every face gets a
+/// region and every region is edge-connected. A component without any seed face becomes one region.
+Regions grow_regions(const TriangleMesh& mesh, const MeshTopology& topology, std::span<const int> vertex_cluster,
+                     const Features& features);
+
+/// Options of merge_regions().
+struct MergeOptions {
+  int target_regions = 10;        ///< stop at this many regions (if the graph allows it)
+  double threshold = -1;          ///< stop when the smallest D_ij exceeds this (< 0: no threshold)
+  bool automatic_threshold = false;  ///< threshold = median + 2 MAD of the initial D_ij (overrides threshold)
+  double min_area_fraction = 0.01;   ///< regions below this fraction of the area merge first (D_size)
+};
+
+/// Result of merge_regions().
+struct MergeResult {
+  Regions regions;
+  double threshold_used = -1;  ///< the threshold in force (automatic or given), -1 if none
+  int merges = 0;
+};
+
+/// Region merging on the region adjacency graph, smallest D_ij first (a priority queue with lazy deletion):
+/// D_ij = (||C_i - C_j|| + 1e-5) x min(P_i, P_j) / P_ij x (1e-5 if min(A_i, A_j) < A_min else 1), with C the
+/// area-weighted mean feature of a region, P its perimeter, P_ij the common border length and A the area. The
+/// smaller region merges into the larger. Stops at target_regions, or when the smallest D_ij exceeds the threshold.
+MergeResult merge_regions(const TriangleMesh& mesh, const MeshTopology& topology, const Regions& regions,
+                          const Features& features, const MergeOptions& options = {});
+
+/// Colours for regions: adjacent regions get clearly different colours from a seeded palette.
+std::vector<std::array<std::uint8_t, 3>> region_colors(const MeshTopology& topology, const Regions& regions,
+                                                       std::uint64_t seed = 1);
+
+}  // namespace rugosa

@@ -1,0 +1,415 @@
+// Roughness segmentation of one level.
+//
+// Based on:
+//   G. Lavoue, F. Dupont & A. Baskurt, "A new CAD mesh segmentation method, based on curvature tensor analysis",
+//   Computer-Aided Design 37(10), 2005 (K-means on vertices, region growing from seed triangles, region merging
+//   on an adjacency graph with D_ij = descriptor x neighbourhood x size), as described, with the re-implementation
+//   it was read from, in ../shared/docs/algorithms.md section 7;
+//   C. Roudet, F. Dupont & A. Baskurt, SPIE VCIP 2007, sections 3.3.2-3.3.3 (roughness instead of curvature);
+//   D. Arthur & S. Vassilvitskii, "k-means++: the advantages of careful seeding", SODA 2007.
+
+#include <rugosa/errors.hpp>
+#include <rugosa/segmentation.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <queue>
+#include <unordered_map>
+
+namespace rugosa {
+namespace {
+
+std::uint64_t splitmix64(std::uint64_t& state) {
+  std::uint64_t x = (state += 0x9e3779b97f4a7c15ULL);
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+double uniform01(std::uint64_t& state) { return static_cast<double>(splitmix64(state) >> 11) * 0x1.0p-53; }
+
+double distance2(std::span<const double> a, std::span<const double> b) {
+  double s = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+  return s;
+}
+
+int nearest(std::span<const double> x, const std::vector<std::vector<double>>& centroids) {
+  int best = 0;
+  double bd = INFINITY;
+  for (std::size_t c = 0; c < centroids.size(); ++c) {
+    const double d = distance2(x, centroids[c]);
+    if (d < bd) bd = d, best = static_cast<int>(c);
+  }
+  return best;
+}
+
+void recompute(const Features& f, const std::vector<int>& label, std::vector<std::vector<double>>& centroids) {
+  std::vector<std::vector<double>> sum(centroids.size(), std::vector<double>(f.dimension, 0.0));
+  std::vector<std::size_t> count(centroids.size(), 0);
+  for (Index v = 0; v < f.size(); ++v) {
+    ++count[label[v]];
+    for (int k = 0; k < f.dimension; ++k) sum[label[v]][k] += f.row(v)[k];
+  }
+  for (std::size_t c = 0; c < centroids.size(); ++c)
+    if (count[c] > 0)
+      for (int k = 0; k < f.dimension; ++k) centroids[c][k] = sum[c][k] / static_cast<double>(count[c]);
+}
+
+int lloyd(const Features& f, std::vector<int>& label, std::vector<std::vector<double>>& centroids, int max_iterations) {
+  int it = 0;
+  for (; it < max_iterations; ++it) {
+    bool changed = false;
+    for (Index v = 0; v < f.size(); ++v) {
+      const int c = nearest(f.row(v), centroids);
+      if (c != label[v]) label[v] = c, changed = true;
+    }
+    recompute(f, label, centroids);
+    if (!changed) break;
+  }
+  return it;
+}
+
+Vec3 edge_vector(const TriangleMesh& m, const MeshTopology& t, Index e) {
+  return m.positions[t.edges[e][1]] - m.positions[t.edges[e][0]];
+}
+
+}  // namespace
+
+Clustering kmeans(const Features& f, const KMeansOptions& options) {
+  const Index n = f.size();
+  if (options.clusters < 1) throw InvalidArgument("the number of clusters must be at least 1");
+  if (n == 0 || f.dimension == 0) throw InvalidArgument("k-means needs at least one vertex and one feature");
+  // k-means++ seeding over the points sorted by value, so that the vertex numbering does not matter.
+  std::vector<Index> order(n);
+  std::iota(order.begin(), order.end(), Index{0});
+  std::sort(order.begin(), order.end(), [&](Index a, Index b) {
+    const auto ra = f.row(a), rb = f.row(b);
+    return std::lexicographical_compare(ra.begin(), ra.end(), rb.begin(), rb.end());
+  });
+  std::uint64_t rng = options.seed;
+  std::vector<std::vector<double>> centroids;
+  std::vector<double> d2(n, INFINITY);
+  const Index first = order[static_cast<Index>(splitmix64(rng) % n)];
+  centroids.emplace_back(f.row(first).begin(), f.row(first).end());
+  while (static_cast<int>(centroids.size()) < options.clusters) {
+    double total = 0;
+    for (Index i = 0; i < n; ++i) total += (d2[i] = std::min(d2[i], distance2(f.row(order[i]), centroids.back())));
+    if (total <= 0) break;  // fewer distinct points than clusters
+    double target = uniform01(rng) * total;
+    Index pick = order[n - 1];
+    for (Index i = 0; i < n; ++i)
+      if ((target -= d2[i]) <= 0) {
+        pick = order[i];
+        break;
+      }
+    centroids.emplace_back(f.row(pick).begin(), f.row(pick).end());
+  }
+  Clustering out;
+  out.label.assign(n, -1);
+  out.iterations = lloyd(f, out.label, centroids, options.max_iterations);
+
+  // Regularisation: merge close clusters, dissolve small ones, then re-assign.
+  bool changed = true;
+  while (changed && centroids.size() > 1) {
+    changed = false;
+    std::vector<std::size_t> count(centroids.size(), 0);
+    for (int l : out.label) ++count[l];
+    int drop = -1;
+    for (std::size_t a = 0; a < centroids.size() && drop < 0; ++a)
+      for (std::size_t b = a + 1; b < centroids.size() && drop < 0; ++b)
+        if (std::sqrt(distance2(centroids[a], centroids[b])) < options.merge_distance)
+          drop = static_cast<int>(count[a] < count[b] ? a : b);
+    for (std::size_t c = 0; c < centroids.size() && drop < 0; ++c)
+      if (static_cast<double>(count[c]) < options.min_fraction * n) drop = static_cast<int>(c);
+    if (drop >= 0) {
+      centroids.erase(centroids.begin() + drop);
+      for (Index v = 0; v < n; ++v) out.label[v] = nearest(f.row(v), centroids);
+      recompute(f, out.label, centroids);
+      out.iterations += lloyd(f, out.label, centroids, options.max_iterations);
+      changed = true;
+    }
+  }
+  // Number clusters by increasing first feature.
+  std::vector<int> by_value(centroids.size());
+  std::iota(by_value.begin(), by_value.end(), 0);
+  std::sort(by_value.begin(), by_value.end(), [&](int a, int b) { return centroids[a][0] < centroids[b][0]; });
+  std::vector<int> rank(by_value.size());
+  for (std::size_t i = 0; i < by_value.size(); ++i) rank[by_value[i]] = static_cast<int>(i);
+  for (int& l : out.label) l = rank[l];
+  for (int c : by_value) out.centroid.push_back(centroids[c]);
+  out.count = static_cast<int>(centroids.size());
+  return out;
+}
+
+Regions grow_regions(const TriangleMesh& mesh, const MeshTopology& topo, std::span<const int> cluster,
+                     const Features& features) {
+  const Index nf = mesh.num_faces();
+  const int dim = features.dimension;
+  std::vector<int> pure(nf, -1);
+  for (Index f = 0; f < nf; ++f) {
+    const Triangle& t = mesh.triangles[f];
+    if (cluster[t[0]] == cluster[t[1]] && cluster[t[1]] == cluster[t[2]]) pure[f] = cluster[t[0]];
+  }
+  // Face descriptors: the mean of the vertices' features.
+  std::vector<double> desc(std::size_t{nf} * dim, 0.0);
+  for (Index f = 0; f < nf; ++f)
+    for (Index v : mesh.triangles[f])
+      for (int k = 0; k < dim; ++k) desc[std::size_t{f} * dim + k] += features.row(v)[k] / 3.0;
+
+  Regions r;
+  r.face_region.assign(nf, -1);
+  std::vector<Index> stack;
+  std::vector<std::vector<double>> sum;  // per region: sum of face descriptors
+  std::vector<std::size_t> size;
+  auto new_region = [&] {
+    sum.emplace_back(dim, 0.0);
+    size.push_back(0);
+    return r.count++;
+  };
+  auto add = [&](Index f, int region) {
+    r.face_region[f] = region;
+    ++size[region];
+    for (int k = 0; k < dim; ++k) sum[region][k] += desc[std::size_t{f} * dim + k];
+  };
+  // Seeds: connected sets of pure faces of one cluster.
+  for (Index s = 0; s < nf; ++s) {
+    if (pure[s] < 0 || r.face_region[s] >= 0) continue;
+    const int region = new_region();
+    add(s, region);
+    stack.assign(1, s);
+    while (!stack.empty()) {
+      const Index f = stack.back();
+      stack.pop_back();
+      for (int k = 0; k < 3; ++k) {
+        const Index g = topo.neighbor_face(f, k);
+        if (g != kInvalidIndex && r.face_region[g] < 0 && pure[g] == pure[s]) {
+          add(g, region);
+          stack.push_back(g);
+        }
+      }
+    }
+  }
+  // Mixed faces, one frontier at a time, against the regions as they were when the frontier started.
+  std::vector<Index> wave;
+  for (Index f = 0; f < nf; ++f)
+    if (r.face_region[f] < 0)
+      for (int k = 0; k < 3; ++k) {
+        const Index g = topo.neighbor_face(f, k);
+        if (g != kInvalidIndex && r.face_region[g] >= 0) {
+          wave.push_back(f);
+          break;
+        }
+      }
+  std::vector<int> choice;
+  std::vector<bool> queued(nf, false);
+  while (!wave.empty()) {
+    choice.assign(wave.size(), -1);
+    for (std::size_t i = 0; i < wave.size(); ++i) {
+      const Index f = wave[i];
+      double best = INFINITY;
+      for (int k = 0; k < 3; ++k) {
+        const Index g = topo.neighbor_face(f, k);
+        if (g == kInvalidIndex || r.face_region[g] < 0) continue;
+        const int reg = r.face_region[g];
+        double d = 0;
+        for (int c = 0; c < dim; ++c) {
+          const double m = sum[reg][c] / static_cast<double>(size[reg]);
+          d += (desc[std::size_t{f} * dim + c] - m) * (desc[std::size_t{f} * dim + c] - m);
+        }
+        if (d < best || (d == best && choice[i] >= 0 && size[reg] > size[choice[i]])) best = d, choice[i] = reg;
+      }
+    }
+    std::vector<Index> next;
+    for (std::size_t i = 0; i < wave.size(); ++i) add(wave[i], choice[i]);
+    for (Index f : wave)
+      for (int k = 0; k < 3; ++k) {
+        const Index g = topo.neighbor_face(f, k);
+        if (g != kInvalidIndex && r.face_region[g] < 0 && !queued[g]) {
+          queued[g] = true;
+          next.push_back(g);
+        }
+      }
+    std::sort(next.begin(), next.end());
+    wave.swap(next);
+  }
+  // Components without a seed face: one region each.
+  for (Index s = 0; s < nf; ++s) {
+    if (r.face_region[s] >= 0) continue;
+    const int region = new_region();
+    add(s, region);
+    stack.assign(1, s);
+    while (!stack.empty()) {
+      const Index f = stack.back();
+      stack.pop_back();
+      for (int k = 0; k < 3; ++k) {
+        const Index g = topo.neighbor_face(f, k);
+        if (g != kInvalidIndex && r.face_region[g] < 0) {
+          add(g, region);
+          stack.push_back(g);
+        }
+      }
+    }
+  }
+  return r;
+}
+
+MergeResult merge_regions(const TriangleMesh& mesh, const MeshTopology& topo, const Regions& input,
+                          const Features& features, const MergeOptions& options) {
+  const int n = input.count;
+  const int dim = features.dimension;
+  std::vector<double> area(n, 0.0), perimeter(n, 0.0);
+  std::vector<std::vector<double>> c(n, std::vector<double>(dim, 0.0));
+  double total_area = 0;
+  for (Index f = 0; f < mesh.num_faces(); ++f) {
+    const int r = input.face_region[f];
+    const double a = face_area(mesh, f);
+    area[r] += a;
+    total_area += a;
+    for (Index v : mesh.triangles[f])
+      for (int k = 0; k < dim; ++k) c[r][k] += a * features.row(v)[k] / 3.0;
+  }
+  for (int r = 0; r < n; ++r)
+    for (int k = 0; k < dim; ++k) c[r][k] = area[r] > 0 ? c[r][k] / area[r] : 0.0;
+  std::vector<std::unordered_map<int, double>> border(n);
+  for (Index e = 0; e < topo.num_edges(); ++e) {
+    const double len = edge_vector(mesh, topo, e).norm();
+    const Index f1 = topo.edge_faces[e][0], f2 = topo.edge_faces[e][1];
+    const int a = input.face_region[f1];
+    if (f2 == kInvalidIndex) {
+      perimeter[a] += len;
+      continue;
+    }
+    const int b = input.face_region[f2];
+    if (a == b) continue;
+    perimeter[a] += len;
+    perimeter[b] += len;
+    border[a][b] += len;
+    border[b][a] += len;
+  }
+  const double a_min = options.min_area_fraction * total_area;
+  auto dist = [&](int i, int j) {
+    double d = std::sqrt(distance2(c[i], c[j])) + 1e-5;
+    d *= std::min(perimeter[i], perimeter[j]) / border[i].at(j);
+    if (std::min(area[i], area[j]) < a_min) d *= 1e-5;
+    return d;
+  };
+  struct Entry {
+    double d;
+    int i, j;
+    std::uint32_t vi, vj;
+    bool operator>(const Entry& o) const { return d != o.d ? d > o.d : (i != o.i ? i > o.i : j > o.j); }
+  };
+  std::vector<std::uint32_t> version(n, 0);
+  std::vector<bool> alive(n, true);
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
+  std::vector<double> initial;
+  for (int i = 0; i < n; ++i)
+    for (const auto& [j, len] : border[i])
+      if (i < j) {
+        const double d = dist(i, j);
+        initial.push_back(d);
+        heap.push({d, i, j, 0, 0});
+      }
+  MergeResult out;
+  double threshold = options.threshold;
+  if (options.automatic_threshold && !initial.empty()) {
+    std::vector<double> s = initial;
+    std::sort(s.begin(), s.end());
+    const double med = s[s.size() / 2];
+    std::vector<double> dev;
+    for (double x : s) dev.push_back(std::abs(x - med));
+    std::sort(dev.begin(), dev.end());
+    threshold = med + 2 * dev[dev.size() / 2];
+  }
+  out.threshold_used = threshold;
+  int count = n;
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  while (count > std::max(options.target_regions, 1) && !heap.empty()) {
+    const Entry top = heap.top();
+    heap.pop();
+    if (!alive[top.i] || !alive[top.j] || version[top.i] != top.vi || version[top.j] != top.vj) continue;
+    if (threshold >= 0 && top.d > threshold) break;
+    int keep = top.i, gone = top.j;
+    if (area[gone] > area[keep] || (area[gone] == area[keep] && gone < keep)) std::swap(keep, gone);
+    // Merge `gone` into `keep`.
+    const double shared = border[keep].at(gone);
+    for (int k = 0; k < dim; ++k) c[keep][k] = (c[keep][k] * area[keep] + c[gone][k] * area[gone]) / (area[keep] + area[gone]);
+    area[keep] += area[gone];
+    perimeter[keep] += perimeter[gone] - 2 * shared;
+    border[keep].erase(gone);
+    for (const auto& [k, len] : border[gone]) {
+      if (k == keep) continue;
+      border[keep][k] += len;
+      border[k].erase(gone);
+      border[k][keep] += len;
+    }
+    border[gone].clear();
+    alive[gone] = false;
+    parent[gone] = keep;
+    ++version[keep];
+    --count;
+    ++out.merges;
+    for (const auto& [k, len] : border[keep]) {
+      const int a = std::min(keep, k), b = std::max(keep, k);
+      heap.push({dist(a, b), a, b, version[a], version[b]});
+    }
+  }
+  // Relabel: follow merges, then number by first face.
+  auto root = [&](int r) {
+    while (parent[r] != r) r = parent[r];
+    return r;
+  };
+  std::vector<int> id(n, -1);
+  out.regions.face_region.resize(mesh.num_faces());
+  for (Index f = 0; f < mesh.num_faces(); ++f) {
+    const int r = root(input.face_region[f]);
+    if (id[r] < 0) id[r] = out.regions.count++;
+    out.regions.face_region[f] = id[r];
+  }
+  return out;
+}
+
+std::vector<std::array<std::uint8_t, 3>> region_colors(const MeshTopology& topo, const Regions& regions,
+                                                       std::uint64_t seed) {
+  // Well-separated hues (Kelly's colours of maximum contrast, without black and white).
+  std::vector<std::array<std::uint8_t, 3>> palette = {
+      {255, 179, 0},  {128, 62, 117}, {255, 104, 0},  {166, 189, 215}, {193, 0, 32},   {206, 162, 98},
+      {129, 112, 102}, {0, 125, 52},  {246, 118, 142}, {0, 83, 138},   {255, 122, 92}, {83, 55, 122},
+      {255, 142, 0},  {179, 40, 81},  {244, 200, 0},  {127, 24, 13},   {147, 170, 0},  {89, 51, 21},
+      {241, 58, 19},  {35, 44, 22}};
+  std::uint64_t rng = seed;
+  for (std::size_t i = palette.size() - 1; i > 0; --i) std::swap(palette[i], palette[splitmix64(rng) % (i + 1)]);
+  std::vector<std::vector<int>> adj(regions.count);
+  for (Index e = 0; e < topo.num_edges(); ++e) {
+    const Index f2 = topo.edge_faces[e][1];
+    if (f2 == kInvalidIndex) continue;
+    const int a = regions.face_region[topo.edge_faces[e][0]], b = regions.face_region[f2];
+    if (a != b) adj[a].push_back(b), adj[b].push_back(a);
+  }
+  std::vector<int> color(regions.count, -1);
+  std::vector<std::array<std::uint8_t, 3>> out(regions.count);
+  for (int r = 0; r < regions.count; ++r) {
+    std::vector<int> used(palette.size(), 0);
+    for (int s : adj[r])
+      if (color[s] >= 0) ++used[color[s]];
+    int best = 0;
+    for (std::size_t k = 0; k < palette.size(); ++k)
+      if (used[k] < used[best] || (used[k] == used[best] && used[best] > 0 && k == 0)) best = static_cast<int>(k);
+    // The first unused colour after this region's seeded start, so that neighbours rarely match.
+    const std::size_t start = splitmix64(rng) % palette.size();
+    for (std::size_t k = 0; k < palette.size(); ++k) {
+      const std::size_t c = (start + k) % palette.size();
+      if (used[c] == 0) {
+        best = static_cast<int>(c);
+        break;
+      }
+    }
+    color[r] = best;
+    out[r] = palette[best];
+  }
+  return out;
+}
+
+}  // namespace rugosa

@@ -1,0 +1,207 @@
+#include "test_helpers.hpp"
+
+#include <rugosa/errors.hpp>
+#include <rugosa/examples.hpp>
+#include <rugosa/segment.hpp>
+#include <rugosa/segmentation.hpp>
+#include <rugosa/subdivision.hpp>
+
+#include <algorithm>
+#include <gtest/gtest.h>
+#include <map>
+#include <numeric>
+#include <random>
+#include <set>
+
+using namespace rugosa;
+
+namespace {
+
+Features features_of(const std::vector<std::vector<double>>& rows) {
+  Features f;
+  f.dimension = static_cast<int>(rows[0].size());
+  for (const auto& r : rows) f.values.insert(f.values.end(), r.begin(), r.end());
+  return f;
+}
+
+// Rand index of two labelings of the same elements: the fraction of pairs on which they agree.
+double rand_index(const std::vector<int>& a, const std::vector<int>& b) {
+  std::map<std::pair<int, int>, double> joint;
+  std::map<int, double> ca, cb;
+  for (std::size_t i = 0; i < a.size(); ++i) ++joint[{a[i], b[i]}], ++ca[a[i]], ++cb[b[i]];
+  auto pairs = [](double n) { return n * (n - 1) / 2; };
+  double sj = 0, sa = 0, sb = 0;
+  for (auto& [k, n] : joint) sj += pairs(n);
+  for (auto& [k, n] : ca) sa += pairs(n);
+  for (auto& [k, n] : cb) sb += pairs(n);
+  const double total = pairs(static_cast<double>(a.size()));
+  return (total + 2 * sj - sa - sb) / total;
+}
+
+bool regions_connected(const TriangleMesh& m, const Regions& r) {
+  const MeshTopology t = build_topology(m);
+  std::vector<bool> seen(m.num_faces(), false);
+  std::set<int> started;
+  for (Index s = 0; s < m.num_faces(); ++s) {
+    if (seen[s]) continue;
+    if (!started.insert(r.face_region[s]).second) return false;  // a second piece of one region
+    std::vector<Index> stack = {s};
+    seen[s] = true;
+    while (!stack.empty()) {
+      const Index f = stack.back();
+      stack.pop_back();
+      for (int k = 0; k < 3; ++k) {
+        const Index g = t.neighbor_face(f, k);
+        if (g != kInvalidIndex && !seen[g] && r.face_region[g] == r.face_region[f]) seen[g] = true, stack.push_back(g);
+      }
+    }
+  }
+  return static_cast<int>(started.size()) == r.count;
+}
+
+TriangleMesh shuffled(const TriangleMesh& m, unsigned seed, std::vector<Index>& vperm, std::vector<Index>& fperm) {
+  std::mt19937 rng(seed);
+  vperm.resize(m.num_vertices());
+  std::iota(vperm.begin(), vperm.end(), Index{0});
+  std::shuffle(vperm.begin(), vperm.end(), rng);
+  fperm.resize(m.num_faces());
+  std::iota(fperm.begin(), fperm.end(), Index{0});
+  std::shuffle(fperm.begin(), fperm.end(), rng);
+  TriangleMesh out;
+  out.positions.resize(m.num_vertices());
+  for (Index v = 0; v < m.num_vertices(); ++v) out.positions[vperm[v]] = m.positions[v];
+  out.triangles.resize(m.num_faces());
+  for (Index f = 0; f < m.num_faces(); ++f) {
+    const Triangle& t = m.triangles[f];
+    out.triangles[fperm[f]] = {vperm[t[0]], vperm[t[1]], vperm[t[2]]};
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(KMeans, TwoBlobsAndRegularisation) {
+  const Features f = features_of({{0.0, 0.1}, {0.1, 0.0}, {0.05, 0.05}, {0.9, 1.0}, {1.0, 0.9}, {0.95, 0.95}});
+  const Clustering c = kmeans(f, {.clusters = 2});
+  EXPECT_EQ(c.count, 2);
+  EXPECT_EQ(c.label, (std::vector<int>{0, 0, 0, 1, 1, 1}));  // numbered by the first feature
+  EXPECT_NEAR(c.centroid[1][0], 0.95, 1e-12);
+  // Three clusters asked on two blobs: the regularisation merges the two that land in one blob.
+  const Clustering three = kmeans(f, {.clusters = 3, .merge_distance = 0.3});
+  EXPECT_EQ(three.count, 2);
+  // More clusters than distinct points, and one point.
+  EXPECT_EQ(kmeans(features_of({{1.0}, {1.0}, {1.0}}), {.clusters = 2}).count, 1);
+  EXPECT_EQ(kmeans(features_of({{0.5}}), {.clusters = 4}).count, 1);
+  EXPECT_THROW(kmeans(f, {.clusters = 0}), InvalidArgument);
+  // Deterministic.
+  EXPECT_EQ(kmeans(f, {.clusters = 2, .seed = 9}).label, kmeans(f, {.clusters = 2, .seed = 9}).label);
+}
+
+TEST(RegionGrowing, EveryFaceLabelledAndRegionsConnected) {
+  TriangleMesh m = test::tetrahedron();
+  for (int i = 0; i < 3; ++i) m = subdivide_midpoint(m);
+  const MeshTopology t = build_topology(m);
+  // Cluster by the sign of x: two seed areas, mixed faces in between.
+  std::vector<int> cluster(m.num_vertices());
+  Features f;
+  f.dimension = 1;
+  for (Index v = 0; v < m.num_vertices(); ++v) {
+    cluster[v] = m.positions[v].x() > 0 ? 1 : 0;
+    f.values.push_back(cluster[v]);
+  }
+  const Regions r = grow_regions(m, t, cluster, f);
+  for (int l : r.face_region) EXPECT_GE(l, 0);
+  EXPECT_TRUE(regions_connected(m, r));
+  EXPECT_EQ(r.count, 2);
+  // One cluster only: one region.
+  const std::vector<int> one(m.num_vertices(), 0);
+  EXPECT_EQ(grow_regions(m, t, one, f).count, 1);
+}
+
+TEST(RegionMerging, MeetsTheTargetExactlyAndKeepsRegionsConnected) {
+  TriangleMesh m = test::tetrahedron();
+  for (int i = 0; i < 3; ++i) m = subdivide_midpoint(m);
+  const MeshTopology t = build_topology(m);
+  Regions start;  // every face its own region
+  start.count = static_cast<int>(m.num_faces());
+  start.face_region.resize(m.num_faces());
+  std::iota(start.face_region.begin(), start.face_region.end(), 0);
+  Features f;
+  f.dimension = 1;
+  for (Index v = 0; v < m.num_vertices(); ++v) f.values.push_back(m.positions[v].y());
+  for (int target : {1, 5, 17, 100}) {
+    const MergeResult r = merge_regions(m, t, start, f, {.target_regions = target});
+    EXPECT_EQ(r.regions.count, target);
+    EXPECT_EQ(r.merges, static_cast<int>(m.num_faces()) - target);
+    EXPECT_TRUE(regions_connected(m, r.regions));
+  }
+  const MergeResult none = merge_regions(m, t, start, f, {.target_regions = 1, .threshold = 0.0});
+  EXPECT_EQ(none.regions.count, start.count);  // every D_ij exceeds a zero threshold
+  const MergeResult automatic = merge_regions(m, t, start, f, {.target_regions = 1, .automatic_threshold = true});
+  EXPECT_GT(automatic.threshold_used, 0.0);
+  EXPECT_GT(automatic.regions.count, 1);
+}
+
+TEST(Segment, ExamplesSeparateRoughFromSmooth) {
+  for (ExampleShape shape : {ExampleShape::Sphere, ExampleShape::Torus, ExampleShape::Patch}) {
+    const Example ex = make_example(shape, {.levels = 5, .seed = 11});
+    const Segmentation s = segment(ex.mesh, {});
+    ASSERT_EQ(s.levels.size(), 5u);
+    std::vector<double> area(ex.mesh.num_faces());
+    double total = 0;
+    for (Index f = 0; f < ex.mesh.num_faces(); ++f) total += (area[f] = face_area(ex.mesh, f));
+    for (const LevelSegmentation& L : s.levels) {
+      if (L.mesh.num_vertices() < 100) continue;  // as for the measures: too coarse to outline a region
+      // K = 2 classification carried to the input: a face of M^j is rough if most of its vertices are.
+      const int J = s.hierarchy.depth();
+      double agree = 0;
+      for (Index f = 0; f < ex.mesh.num_faces(); ++f) {
+        const Triangle& t = L.mesh.triangles[f >> (2 * (J - L.level))];
+        const int votes = L.clustering.label[t[0]] + L.clustering.label[t[1]] + L.clustering.label[t[2]];
+        if ((votes >= 2 ? 1 : 0) == ex.face_truth[s.hierarchy.face_order[f]]) agree += area[s.hierarchy.face_order[f]];
+      }
+      EXPECT_GE(agree / total, 0.95) << "shape " << int(shape) << " level " << L.level;
+      // Each final region lies at least 95% (by area) on one side of the truth, on levels fine enough for the
+      // truth's border (drawn on the input) to cut few of their faces.
+      if (L.mesh.num_faces() < 1000) continue;
+      std::map<int, std::pair<double, double>> sides;
+      for (Index f = 0; f < ex.mesh.num_faces(); ++f) {
+        auto& p = sides[L.labels_on_input[f]];
+        (ex.face_truth[f] ? p.second : p.first) += area[f];
+      }
+      for (const auto& [label, p] : sides)
+        EXPECT_GE(std::max(p.first, p.second) / (p.first + p.second), 0.95)
+            << "shape " << int(shape) << " level " << L.level << " region " << label;
+      for (int l : L.labels_on_input) EXPECT_GE(l, 0);
+      EXPECT_TRUE(regions_connected(L.mesh, L.merged.regions));
+    }
+  }
+}
+
+TEST(Segment, ShufflingAndRigidMotionGiveTheSamePartition) {
+  const Example ex = make_example(ExampleShape::Torus, {.levels = 4, .seed = 3});
+  const Segmentation a = segment(ex.mesh, {.merge = {.target_regions = 4}});
+  std::vector<Index> vperm, fperm;
+  TriangleMesh other = shuffled(ex.mesh, 21, vperm, fperm);
+  for (Vec3& p : other.positions) p = Vec3(-p.y(), p.x(), p.z()) * 2.5 + Vec3(1, 2, 3);
+  const Segmentation b = segment(other, {.merge = {.target_regions = 4}});
+  ASSERT_EQ(a.levels.size(), b.levels.size());
+  for (std::size_t l = 0; l < a.levels.size(); ++l) {
+    std::vector<int> mapped(ex.mesh.num_faces());
+    for (Index f = 0; f < ex.mesh.num_faces(); ++f) mapped[f] = b.levels[l].labels_on_input[fperm[f]];
+    EXPECT_DOUBLE_EQ(rand_index(a.levels[l].labels_on_input, mapped), 1.0) << "level " << l;
+  }
+}
+
+TEST(Segment, DegenerateRequests) {
+  const Example ex = make_example(ExampleShape::Sphere, {.levels = 3});
+  EXPECT_THROW(segment(test::tetrahedron(), {}), MeshError);  // no subdivision level
+  EXPECT_THROW(segment(ex.mesh, {.levels = {3}}), InvalidArgument);  // the input level has no coefficients
+  EXPECT_THROW(segment(ex.mesh, {.features = {}}), InvalidArgument);
+  const Segmentation one = segment(ex.mesh, {.merge = {.target_regions = 1}});
+  for (const auto& L : one.levels) EXPECT_EQ(L.merged.regions.count, 1);
+  const Segmentation k1 = segment(ex.mesh, {.kmeans = {.clusters = 1}});
+  for (const auto& L : k1.levels) EXPECT_EQ(L.clustering.count, 1);
+  const Segmentation many = segment(ex.mesh, {.kmeans = {.clusters = 50}});  // K above what the data holds
+  for (const auto& L : many.levels) EXPECT_LE(L.clustering.count, 50);
+}
