@@ -6,6 +6,7 @@
 #include <rugosa/errors.hpp>
 #include <rugosa/hierarchy.hpp>
 #include <rugosa/io.hpp>
+#include <rugosa/render.hpp>
 #include <rugosa/lifting.hpp>
 #include <rugosa/roughness.hpp>
 #include <rugosa/validation.hpp>
@@ -86,6 +87,8 @@ struct RoughnessSettings {
   std::vector<std::string> measures;
   std::string predict = "midpoint", update = "none";
   double stretch = 5.0, radius = 3.0;
+  bool snapshots = false;
+  std::vector<double> view = {35, 17};
 };
 
 void run_roughness(const RoughnessSettings& s) {
@@ -166,6 +169,9 @@ void run_roughness(const RoughnessSettings& s) {
         stats[name] = {{"min", *lo}, {"max", *hi}, {"mean", mean / std::max<std::size_t>(raw.size(), 1)}};
       }
       write_mesh(ldir / "roughness.ply", lr.mesh, a);
+      if (s.snapshots)
+        write_png(ldir / "roughness.png",
+                  render(lr.mesh, {}, a.vertex_colors, {.yaw = s.view[0] * M_PI / 180, .pitch = s.view[1] * M_PI / 180}));
       write_file_atomic(ldir / "distributions.csv", csv);
       write_file_atomic(ldir / "distributions.svg", svg_plot(j, plots));
       out_levels.push_back({{"level", j},
@@ -206,6 +212,8 @@ void add_roughness_command(CLI::App& app) {
   cmd->add_option("--curvature-radius", s->radius, "Curvature ball radius in mean edge lengths (0: 1-ring)")
       ->default_val(3.0)
       ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--snapshots", s->snapshots, "Also write level<j>/roughness.png (coloured by --color)");
+  cmd->add_option("--view", s->view, "Snapshot view: yaw,pitch in degrees")->delimiter(',')->expected(2);
   cmd->callback([s] { run_roughness(*s); });
 }
 

@@ -4,6 +4,7 @@
 
 #include <rugosa/errors.hpp>
 #include <rugosa/io.hpp>
+#include <rugosa/render.hpp>
 #include <rugosa/segment.hpp>
 #include <rugosa/validation.hpp>
 #include <rugosa/wavelet_io.hpp>
@@ -24,7 +25,8 @@ struct SegmentSettings {
   int clusters = 2, regions = 10, color_level = -1;
   std::uint64_t seed = 1;
   double threshold = -1;
-  bool auto_threshold = false;
+  bool auto_threshold = false, snapshots = false;
+  std::vector<double> view = {35, 17};  // yaw, pitch in degrees
 };
 
 void run_segment(const SegmentSettings& s) {
@@ -87,6 +89,8 @@ void run_segment(const SegmentSettings& s) {
       for (int r : labels) a.face_colors.push_back(colors[r]);
       a.face_integers.push_back({"label", labels});
       write_mesh(ldir / "mesh.ply", L.mesh, a);
+      const RenderOptions view{.yaw = s.view[0] * M_PI / 180, .pitch = s.view[1] * M_PI / 180};
+      if (s.snapshots) write_png(ldir / "snapshot.png", render(L.mesh, a.face_colors, {}, view));
       write_labels(ldir / "labels.seg", labels);
       write_labels(ldir / "labels-on-input.seg",
                    std::vector<std::int32_t>(L.labels_on_input.begin(), L.labels_on_input.end()));
@@ -95,6 +99,7 @@ void run_segment(const SegmentSettings& s) {
         for (int r : L.labels_on_input) in.face_colors.push_back(colors[r]);
         in.face_integers.push_back({"label", std::vector<std::int32_t>(L.labels_on_input.begin(), L.labels_on_input.end())});
         write_mesh(tmp / "input-segmented.ply", file.mesh, in);
+        if (s.snapshots) write_png(tmp / "input-segmented.png", render(file.mesh, in.face_colors, {}, view));
       }
       // Per region: faces, area, mean roughness (the mean of the first feature over its faces' vertices).
       const int R = L.merged.regions.count;
@@ -159,6 +164,8 @@ void add_segment_command(CLI::App& app) {
   cmd->add_option("--threshold", s->threshold, "Stop merging when the smallest D_ij exceeds this")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--auto-threshold", s->auto_threshold, "Threshold from the D_ij distribution (median + 2 MAD)");
   cmd->add_option("--color-level", s->color_level, "Level whose segmentation colours input-segmented.ply (default J-2)");
+  cmd->add_flag("--snapshots", s->snapshots, "Also write level<j>/snapshot.png and input-segmented.png");
+  cmd->add_option("--view", s->view, "Snapshot view: yaw,pitch in degrees")->delimiter(',')->expected(2);
   cmd->callback([s] { run_segment(*s); });
 }
 

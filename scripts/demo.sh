@@ -3,8 +3,8 @@
 # example, with the intermediate results next to it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh --no-tests > /dev/null
-rugosa=build/cli/rugosa
+scripts/setup.sh --build-dir build-demo --no-tests > /dev/null
+rugosa=build-demo/cli/rugosa
 out=out/demo
 mkdir -p "$out"
 $rugosa example sphere --levels 5 --seed 1 -o "$out/sphere.ply"

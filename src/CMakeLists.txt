@@ -11,6 +11,7 @@ add_library(rugosa
   curvature.cpp
   segmentation.cpp
   segment.cpp
+  render.cpp
   examples.cpp
   io/io.cpp
   io/read_off.cpp
@@ -26,6 +27,7 @@ target_include_directories(rugosa
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(rugosa PUBLIC cxx_std_20)
 find_package(Threads REQUIRED)
-target_link_libraries(rugosa PUBLIC Eigen3::Eigen Threads::Threads PRIVATE fmt::fmt
+find_package(ZLIB REQUIRED)
+target_link_libraries(rugosa PUBLIC Eigen3::Eigen Threads::Threads PRIVATE fmt::fmt ZLIB::ZLIB
                       $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:rugosa_warnings>)
 set_target_properties(rugosa PROPERTIES POSITION_INDEPENDENT_CODE ON)

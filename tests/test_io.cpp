@@ -5,6 +5,7 @@
 #include <rugosa/io.hpp>
 
 #include <bit>
+#include <fstream>
 #include <cstring>
 #include <gtest/gtest.h>
 
@@ -264,4 +265,29 @@ TEST(OffReader, LargeFilesParsedInTwoHalvesMatchAndReportTheRightLine) {
             "mem: line " + std::to_string(2 + m.num_vertices() + m.num_faces()) + ": face " +
                 std::to_string(m.num_faces() - 1) + " uses vertex 99999999 but there are " +
                 std::to_string(m.num_vertices()) + " vertices");
+}
+
+#include <rugosa/render.hpp>
+
+TEST(Render, PngOfATetrahedron) {
+  const TriangleMesh m = test::tetrahedron();
+  const std::vector<Rgb> colors = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {255, 255, 0}};
+  const Image im = render(m, colors, {}, {.width = 64, .height = 48});
+  ASSERT_EQ(im.rgb.size(), 64u * 48u * 3u);
+  std::size_t drawn = 0;
+  for (std::size_t i = 0; i < im.rgb.size(); i += 3) drawn += !(im.rgb[i] == 255 && im.rgb[i + 1] == 255 && im.rgb[i + 2] == 255);
+  EXPECT_GT(drawn, 64u * 48u / 8);   // the mesh covers part of the picture
+  EXPECT_LT(drawn, 64u * 48u);       // and not all of it
+  EXPECT_EQ(im.rgb[0], 255);         // corner: background
+  const auto path = std::filesystem::temp_directory_path() / "rugosa_render_test.png";
+  write_png(path, im);
+  std::ifstream in(path, std::ios::binary);
+  std::string head(24, '\0');
+  in.read(head.data(), 24);
+  EXPECT_EQ(head.substr(0, 8), "\x89PNG\r\n\x1a\n");
+  EXPECT_EQ(head.substr(12, 4), "IHDR");
+  EXPECT_EQ(static_cast<unsigned char>(head[19]), 64u);  // width, big endian
+  EXPECT_EQ(static_cast<unsigned char>(head[23]), 48u);
+  std::filesystem::remove(path);
+  EXPECT_THROW(render(m, std::vector<Rgb>(3), {}), InvalidArgument);
 }
