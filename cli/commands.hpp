@@ -15,5 +15,6 @@ void add_synthesize_command(CLI::App& app);
 void add_filter_command(CLI::App& app);
 void add_roughness_command(CLI::App& app);
 void add_segment_command(CLI::App& app);
+void add_compare_command(CLI::App& app);
 
 }  // namespace rugosa::cli

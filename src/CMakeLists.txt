@@ -12,6 +12,7 @@ add_library(rugosa
   segmentation.cpp
   segment.cpp
   render.cpp
+  compare.cpp
   examples.cpp
   io/io.cpp
   io/read_off.cpp

@@ -329,6 +329,25 @@ TEST_F(Cli, SegmentWritesEveryLevelAndTheInputColoured) {
   EXPECT_FALSE(fs::exists(dir_ / "t"));
 }
 
+TEST_F(Cli, CompareScoresTheSegmentationAgainstTheTruth) {
+  const fs::path mesh = dir_ / "sphere.ply";
+  ASSERT_EQ(run("example sphere --levels 4 -o \"" + mesh.string() + "\"").code, 0);
+  ASSERT_EQ(run("segment \"" + mesh.string() + "\" -o \"" + (dir_ / "seg").string() + "\" --regions 2").code, 0);
+  const std::string a = (dir_ / "seg" / "level3" / "labels-on-input.seg").string();
+  const std::string truth = (dir_ / "sphere.truth.seg").string();
+  CliResult r = run("compare \"" + a + "\" \"" + truth + "\" --mesh \"" + mesh.string() + "\" --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["rand_index"].get<double>(), 0.9);
+  EXPECT_LT(j["hamming"].get<double>(), 0.05);
+  r = run("compare \"" + truth + "\" \"" + truth + "\" --mesh \"" + mesh.string() + "\" --json");
+  EXPECT_EQ(nlohmann::json::parse(r.out)["rand_index"], 1.0);
+  const std::string short_labels = (dir_ / "seg" / "level0" / "labels.seg").string();
+  r = run("compare \"" + short_labels + "\" \"" + truth + "\" --mesh \"" + mesh.string() + "\"");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "rugosa: error: " + short_labels + ": 20 labels for the 5120 faces of " + mesh.string() + "\n");
+}
+
 TEST_F(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(run("").code, 2);
   EXPECT_EQ(run("frobnicate").code, 2);
