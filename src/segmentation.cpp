@@ -289,7 +289,7 @@ MergeResult merge_regions(const TriangleMesh& mesh, const MeshTopology& topo, co
   }
   const double a_min = options.min_area_fraction * total_area;
   auto dist = [&](int i, int j) {
-    double d = std::sqrt(distance2(c[i], c[j])) + 1e-5;
+    double d = distance2(c[i], c[j]) + 1e-10;  // squared: similar regions merge well before dissimilar ones
     d *= std::min(perimeter[i], perimeter[j]) / border[i].at(j);
     if (std::min(area[i], area[j]) < a_min) d *= 1e-5;
     return d;

@@ -74,7 +74,7 @@ struct MergeResult {
 };
 
 /// Region merging on the region adjacency graph, smallest D_ij first (a priority queue with lazy deletion):
-/// D_ij = (||C_i - C_j|| + 1e-5) x min(P_i, P_j) / P_ij x (1e-5 if min(A_i, A_j) < A_min else 1), with C the
+/// D_ij = (||C_i - C_j||^2 + 1e-10) x min(P_i, P_j) / P_ij x (1e-5 if min(A_i, A_j) < A_min else 1), with C the
 /// area-weighted mean feature of a region, P its perimeter, P_ij the common border length and A the area. The
 /// smaller region merges into the larger. Stops at target_regions, or when the smallest D_ij exceeds the threshold.
 MergeResult merge_regions(const TriangleMesh& mesh, const MeshTopology& topology, const Regions& regions,
