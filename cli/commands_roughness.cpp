@@ -124,8 +124,7 @@ void run_roughness(const RoughnessSettings& s) {
   options.curvature.radius = s.radius;
   options.length_scale = mean_half_edge_length(file.mesh);
 
-  const std::filesystem::path tmp = scratch_folder_for(s.dir);
-  try {
+  write_folder(s.dir, [&](const std::filesystem::path& tmp) {
     nlohmann::ordered_json summary;
     summary["input"] = s.mesh;
     summary["predict"] = s.predict;
@@ -181,12 +180,7 @@ void run_roughness(const RoughnessSettings& s) {
     }
     summary["levels"] = out_levels;
     write_file_atomic(tmp / "summary.json", summary.dump(2) + "\n");
-    move_files_into(tmp, s.dir);
-  } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove_all(tmp, ec);
-    throw;
-  }
+  });
   fmt::print("{}: roughness of {} level(s) written to {}/level<j>/ (roughness.ply, distributions.csv/.svg)\n",
              s.mesh, levels.size(), s.dir);
 }

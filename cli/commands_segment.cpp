@@ -68,8 +68,7 @@ void run_segment(const SegmentSettings& s) {
   for (const auto& L : seg.levels) have_color_level |= L.level == color_level;
   if (!have_color_level) color_level = seg.levels.back().level;
 
-  const std::filesystem::path tmp = scratch_folder_for(s.dir);
-  try {
+  write_folder(s.dir, [&](const std::filesystem::path& tmp) {
     nlohmann::ordered_json summary;
     summary["input"] = s.mesh;
     summary["faces"] = file.mesh.num_faces();
@@ -130,12 +129,7 @@ void run_segment(const SegmentSettings& s) {
     summary["levels"] = levels;
     summary["seconds"]["total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     write_file_atomic(tmp / "summary.json", summary.dump(2) + "\n");
-    move_files_into(tmp, s.dir);
-  } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove_all(tmp, ec);
-    throw;
-  }
+  });
   fmt::print("{}: {} levels segmented into {}; input coloured by level {} in {}/input-segmented.ply\n", s.mesh,
              seg.levels.size(), s.dir, color_level, s.dir);
   for (const auto& L : seg.levels)

@@ -32,16 +32,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return 2;
-  } catch (const rugosa::InputError& e) {
-    fmt::print(stderr, "rugosa: error: {}\n", e.what());
-    return 2;
-  } catch (const rugosa::MeshError& e) {
+  } catch (const rugosa::Error& e) {  // InputError, MeshError, OutputError: the user's file or folder
     fmt::print(stderr, "rugosa: error: {}\n", e.what());
     return 2;
   } catch (const rugosa::InvalidArgument& e) {
-    fmt::print(stderr, "rugosa: error: {}\n", e.what());
-    return 2;
-  } catch (const rugosa::OutputError& e) {
     fmt::print(stderr, "rugosa: error: {}\n", e.what());
     return 2;
   } catch (const std::bad_alloc&) {

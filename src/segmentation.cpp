@@ -172,9 +172,8 @@ Regions grow_regions(const TriangleMesh& mesh, const MeshTopology& topo, std::sp
     ++size[region];
     for (int k = 0; k < dim; ++k) sum[region][k] += desc[std::size_t{f} * dim + k];
   };
-  // Seeds: connected sets of pure faces of one cluster.
-  for (Index s = 0; s < nf; ++s) {
-    if (pure[s] < 0 || r.face_region[s] >= 0) continue;
+  // A new region of face s and every unlabelled face reachable through faces with joins(g).
+  auto flood = [&](Index s, auto joins) {
     const int region = new_region();
     add(s, region);
     stack.assign(1, s);
@@ -183,13 +182,16 @@ Regions grow_regions(const TriangleMesh& mesh, const MeshTopology& topo, std::sp
       stack.pop_back();
       for (int k = 0; k < 3; ++k) {
         const Index g = topo.neighbor_face(f, k);
-        if (g != kInvalidIndex && r.face_region[g] < 0 && pure[g] == pure[s]) {
+        if (g != kInvalidIndex && r.face_region[g] < 0 && joins(g)) {
           add(g, region);
           stack.push_back(g);
         }
       }
     }
-  }
+  };
+  // Seeds: connected sets of pure faces of one cluster.
+  for (Index s = 0; s < nf; ++s)
+    if (pure[s] >= 0 && r.face_region[s] < 0) flood(s, [&](Index g) { return pure[g] == pure[s]; });
   // Mixed faces, one frontier at a time, against the regions as they were when the frontier started.
   std::vector<Index> wave;
   for (Index f = 0; f < nf; ++f)
@@ -234,23 +236,8 @@ Regions grow_regions(const TriangleMesh& mesh, const MeshTopology& topo, std::sp
     wave.swap(next);
   }
   // Components without a seed face: one region each.
-  for (Index s = 0; s < nf; ++s) {
-    if (r.face_region[s] >= 0) continue;
-    const int region = new_region();
-    add(s, region);
-    stack.assign(1, s);
-    while (!stack.empty()) {
-      const Index f = stack.back();
-      stack.pop_back();
-      for (int k = 0; k < 3; ++k) {
-        const Index g = topo.neighbor_face(f, k);
-        if (g != kInvalidIndex && r.face_region[g] < 0) {
-          add(g, region);
-          stack.push_back(g);
-        }
-      }
-    }
-  }
+  for (Index s = 0; s < nf; ++s)
+    if (r.face_region[s] < 0) flood(s, [](Index) { return true; });
   return r;
 }
 

@@ -81,10 +81,21 @@ void move_files_into(const fs::path& from, const fs::path& to) {
   fs::remove_all(from, ec);
 }
 
-void save_decomposition(const fs::path& dir, const SubdivisionHierarchy& h, const TriangleMesh& input,
-                        const WaveletDecomposition& d, const LiftingOptions& options) {
+void write_folder(const fs::path& dir, const std::function<void(const fs::path&)>& fill) {
   const fs::path tmp = scratch_folder_for(dir);
   try {
+    fill(tmp);
+    move_files_into(tmp, dir);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+}
+
+void save_decomposition(const fs::path& dir, const SubdivisionHierarchy& h, const TriangleMesh& input,
+                        const WaveletDecomposition& d, const LiftingOptions& options) {
+  write_folder(dir, [&](const fs::path& tmp) {
     TriangleMesh base;
     base.positions = d.base;
     base.triangles = h.levels[0].triangles;
@@ -111,12 +122,7 @@ void save_decomposition(const fs::path& dir, const SubdivisionHierarchy& h, cons
                                 {"predict", to_string(options.predict)}, {"update", to_string(options.update)},
                                 {"order", to_string(options.order)},     {"normalize", options.normalize}};
     write_file_atomic(tmp / "lifting.json", j.dump(2) + "\n");
-    move_files_into(tmp, dir);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
-  }
+  });
 }
 
 StoredDecomposition load_decomposition(const fs::path& dir) {

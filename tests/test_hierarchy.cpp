@@ -18,23 +18,7 @@ using namespace rugosa;
 
 namespace {
 
-// Shuffles vertex order, face order and the starting corner of every face (orientation kept).
-TriangleMesh shuffled(const TriangleMesh& m, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::vector<Index> perm(m.num_vertices());
-  std::iota(perm.begin(), perm.end(), Index{0});
-  std::shuffle(perm.begin(), perm.end(), rng);
-  TriangleMesh out;
-  out.positions.resize(m.num_vertices());
-  for (Index v = 0; v < m.num_vertices(); ++v) out.positions[perm[v]] = m.positions[v];
-  out.triangles = m.triangles;
-  std::shuffle(out.triangles.begin(), out.triangles.end(), rng);
-  for (Triangle& t : out.triangles) {
-    for (Index& v : t) v = perm[v];
-    std::rotate(t.begin(), t.begin() + rng() % 3, t.end());
-  }
-  return out;
-}
+using test::shuffled;
 
 // A mesh as a set of faces, each a rotation-normalised triple of positions: equal for equal meshes in any order.
 std::vector<std::array<std::array<double, 3>, 3>> face_set(const TriangleMesh& m) {

@@ -1,6 +1,8 @@
 // Hierarchy recovery on meshes subdivided by other libraries: CGAL's Subdivision_method_3 (Loop) and
 // OpenMesh's uniform subdividers (Loop, modified Butterfly), from CGAL's demo meshes, then shuffled.
 
+#include "test_helpers.hpp"
+
 #include <rugosa/hierarchy.hpp>
 #include <rugosa/io.hpp>
 #include <rugosa/lifting.hpp>
@@ -33,20 +35,7 @@ fs::path mesh_path(const std::string& name) {
   return p;
 }
 
-TriangleMesh shuffled(const TriangleMesh& m, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::vector<Index> perm(m.num_vertices());
-  std::iota(perm.begin(), perm.end(), Index{0});
-  std::shuffle(perm.begin(), perm.end(), rng);
-  TriangleMesh out;
-  out.positions.resize(m.num_vertices());
-  for (Index v = 0; v < m.num_vertices(); ++v) out.positions[perm[v]] = m.positions[v];
-  out.triangles = m.triangles;
-  std::shuffle(out.triangles.begin(), out.triangles.end(), rng);
-  for (Triangle& t : out.triangles)
-    for (Index& v : t) v = perm[v];
-  return out;
-}
+using test::shuffled;
 
 using CgalMesh = CGAL::Surface_mesh<CGAL::Simple_cartesian<double>::Point_3>;
 

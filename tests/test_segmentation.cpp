@@ -60,25 +60,6 @@ bool regions_connected(const TriangleMesh& m, const Regions& r) {
   return static_cast<int>(started.size()) == r.count;
 }
 
-TriangleMesh shuffled(const TriangleMesh& m, unsigned seed, std::vector<Index>& vperm, std::vector<Index>& fperm) {
-  std::mt19937 rng(seed);
-  vperm.resize(m.num_vertices());
-  std::iota(vperm.begin(), vperm.end(), Index{0});
-  std::shuffle(vperm.begin(), vperm.end(), rng);
-  fperm.resize(m.num_faces());
-  std::iota(fperm.begin(), fperm.end(), Index{0});
-  std::shuffle(fperm.begin(), fperm.end(), rng);
-  TriangleMesh out;
-  out.positions.resize(m.num_vertices());
-  for (Index v = 0; v < m.num_vertices(); ++v) out.positions[vperm[v]] = m.positions[v];
-  out.triangles.resize(m.num_faces());
-  for (Index f = 0; f < m.num_faces(); ++f) {
-    const Triangle& t = m.triangles[f];
-    out.triangles[fperm[f]] = {vperm[t[0]], vperm[t[1]], vperm[t[2]]};
-  }
-  return out;
-}
-
 }  // namespace
 
 TEST(KMeans, TwoBlobsAndRegularisation) {
@@ -183,7 +164,7 @@ TEST(Segment, ShufflingAndRigidMotionGiveTheSamePartition) {
   const Example ex = make_example(ExampleShape::Torus, {.levels = 4, .seed = 3});
   const Segmentation a = segment(ex.mesh, {.merge = {.target_regions = 4}});
   std::vector<Index> vperm, fperm;
-  TriangleMesh other = shuffled(ex.mesh, 21, vperm, fperm);
+  TriangleMesh other = test::shuffled(ex.mesh, 21, &vperm, &fperm);
   for (Vec3& p : other.positions) p = Vec3(-p.y(), p.x(), p.z()) * 2.5 + Vec3(1, 2, 3);
   const Segmentation b = segment(other, {.merge = {.target_regions = 4}});
   ASSERT_EQ(a.levels.size(), b.levels.size());
