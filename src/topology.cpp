@@ -164,38 +164,29 @@ FaceComponents face_components(const TriangleMesh& mesh, const MeshTopology& top
 }
 
 FaceComponents face_components(const MeshTopology& topo) {
+  // Union-find over the edges in edge order: sequential reads of the adjacency, random access only to the
+  // parent array (4 bytes a face), which beats a breadth-first walk on large shuffled meshes.
   const Index nf = static_cast<Index>(topo.face_edges.size());
+  std::vector<Index> parent(nf);
+  std::iota(parent.begin(), parent.end(), Index{0});
+  auto find = [&](Index x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  auto unite = [&](Index a, Index b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);  // the root is the smallest face of its set
+  };
+  for (Index e = 0; e < topo.num_edges(); ++e)
+    if (topo.edge_faces[e][1] != kInvalidIndex) unite(topo.edge_faces[e][0], topo.edge_faces[e][1]);
+  for (const auto& [e, f] : topo.extra_edge_faces) unite(topo.edge_faces[e][0], f);
   FaceComponents result;
   result.component_of_face.assign(nf, kInvalidIndex);
-  std::vector<Index> stack;
-  auto visit = [&](Index g, Index c) {
-    if (g != kInvalidIndex && result.component_of_face[g] == kInvalidIndex) {
-      result.component_of_face[g] = c;
-      stack.push_back(g);
-    }
-  };
-  // Faces beyond the second on non-manifold edges, by edge.
-  std::vector<Index> extra_offsets, extra_faces;
-  build_csr(
-      topo.num_edges(),
-      [&](auto emit) {
-        for (const auto& [e, f] : topo.extra_edge_faces) emit(e, f);
-      },
-      extra_offsets, extra_faces);
-  for (Index seed = 0; seed < nf; ++seed) {
-    if (result.component_of_face[seed] != kInvalidIndex) continue;
-    const Index c = result.count++;
-    visit(seed, c);
-    while (!stack.empty()) {
-      const Index f = stack.back();
-      stack.pop_back();
-      for (int k = 0; k < 3; ++k) {
-        const Index e = topo.face_edges[f][k];
-        visit(topo.edge_faces[e][0], c);
-        visit(topo.edge_faces[e][1], c);
-        for (Index i = extra_offsets[e]; i < extra_offsets[e + 1]; ++i) visit(extra_faces[i], c);
-      }
-    }
+  for (Index f = 0; f < nf; ++f) {  // numbered in order of first face: roots come before their members
+    const Index r = find(f);
+    if (r == f) result.component_of_face[f] = result.count++;
+    result.component_of_face[f] = result.component_of_face[r];
   }
   return result;
 }
