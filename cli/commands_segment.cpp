@@ -39,8 +39,8 @@ void run_segment(const SegmentSettings& s) {
   SegmentOptions o;
   o.lifting.predict = parse_prediction(s.predict);
   o.lifting.update = parse_update(s.update);
+  o.features.clear();
   for (const auto& f : s.features) o.features.push_back(parse_measure(f));
-  o.features.erase(o.features.begin(), o.features.begin() + 2);  // drop the defaults the vector started with
   o.weights = s.weights;
   o.kmeans.clusters = s.clusters;
   o.kmeans.seed = s.seed;
