@@ -36,6 +36,13 @@ class Cli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
+  // A regular tetrahedron as an OFF file: a valid mesh with no subdivision level.
+  fs::path tetrahedron_file() {
+    const fs::path p = dir_ / "tetra.off";
+    std::ofstream(p) << "OFF\n4 4 0\n1 1 1\n1 -1 -1\n-1 1 -1\n-1 -1 1\n3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n";
+    return p;
+  }
+
   CliResult run(const std::string& args) {
     const std::string cmd = std::string("\"") + RUGOSA_CLI + "\" " + args + " > \"" + (dir_ / "stdout").string() +
                             "\" 2> \"" + (dir_ / "stderr").string() + "\"";
@@ -161,8 +168,7 @@ TEST_F(Cli, InfoReportsSubdivisionLevels) {
   r = run("info --json --levels 1 \"" + mesh.string() + "\"");
   EXPECT_EQ(nlohmann::json::parse(r.out)["subdivision_levels"], 1);
 
-  const fs::path tetra = dir_ / "tetra.off";
-  std::ofstream(tetra) << "OFF\n4 4 0\n1 1 1\n1 -1 -1\n-1 1 -1\n-1 -1 1\n3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n";
+  const fs::path tetra = tetrahedron_file();
   r = run("info \"" + tetra.string() + "\"");
   ASSERT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("subdivision levels 0: vertices 0 and 1 are adjacent and both irregular (valences 3 and 3)"),
@@ -183,8 +189,7 @@ TEST_F(Cli, CoarsenWritesTheBaseAndRefusesFlatMeshes) {
   r = run("coarsen \"" + mesh.string() + "\" --level 3 -o \"" + (dir_ / "out" / "x.off").string() + "\"");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "rugosa: error: " + mesh.string() + ": --level 3 but the mesh has levels 0 to 2\n");
-  const fs::path tetra = dir_ / "tetra.off";
-  std::ofstream(tetra) << "OFF\n4 4 0\n1 1 1\n1 -1 -1\n-1 1 -1\n-1 -1 1\n3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n";
+  const fs::path tetra = tetrahedron_file();
   r = run("coarsen \"" + tetra.string() + "\" --level 0 -o \"" + (dir_ / "out" / "y.off").string() + "\"");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "rugosa: error: " + tetra.string() +
@@ -226,8 +231,7 @@ TEST_F(Cli, AnalyzeSynthesizeRoundTripAndSummary) {
   CliResult r = run("synthesize \"" + dir_.string() + "\" -o \"" + (dir_ / "x.off").string() + "\"");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "rugosa: error: " + dir_.string() + ": not a rugosa analysis folder (no lifting.json)\n");
-  const fs::path tetra = dir_ / "tetra.off";
-  std::ofstream(tetra) << "OFF\n4 4 0\n1 1 1\n1 -1 -1\n-1 1 -1\n-1 -1 1\n3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n";
+  const fs::path tetra = tetrahedron_file();
   r = run("analyze \"" + tetra.string() + "\" -o \"" + (dir_ / "t").string() + "\"");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("0 subdivision levels"), std::string::npos);
@@ -320,8 +324,7 @@ TEST_F(Cli, SegmentWritesEveryLevelAndTheInputColoured) {
     EXPECT_NE(ply.find("property uchar red"), std::string::npos);
   }
   EXPECT_EQ(rugosa::read_mesh(out / "input-segmented.ply").mesh.num_faces(), input.num_faces());
-  const fs::path tetra = dir_ / "tetra.off";
-  std::ofstream(tetra) << "OFF\n4 4 0\n1 1 1\n1 -1 -1\n-1 1 -1\n-1 -1 1\n3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n";
+  const fs::path tetra = tetrahedron_file();
   const CliResult bad = run("segment \"" + tetra.string() + "\" -o \"" + (dir_ / "t").string() + "\"");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("0 subdivision levels"), std::string::npos) << bad.err;
