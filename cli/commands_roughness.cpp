@@ -99,8 +99,7 @@ void run_roughness(const RoughnessSettings& s) {
   if (std::find(measures.begin(), measures.end(), color) == measures.end()) measures.push_back(color);
 
   const MeshFile file = read_mesh(s.mesh);
-  const ValidationReport r = validate(file.mesh);
-  if (!r.manifold()) throw MeshError(s.mesh + ": not a manifold triangle mesh: " + r.first_problem);
+  require_manifold(file.mesh, s.mesh);
   const SubdivisionHierarchy h = recover_hierarchy(file.mesh);
   if (h.depth() == 0)
     throw MeshError(s.mesh + ": 0 subdivision levels: " + h.stop_reason + "; remesh it into a semi-regular mesh first");

@@ -34,8 +34,7 @@ void run_segment(const SegmentSettings& s) {
   const auto start = std::chrono::steady_clock::now();
   const MeshFile file = read_mesh(s.mesh);
   const double seconds_read = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const ValidationReport report = validate(file.mesh);
-  if (!report.manifold()) throw MeshError(s.mesh + ": not a manifold triangle mesh: " + report.first_problem);
+  require_manifold(file.mesh, s.mesh);
   SegmentOptions o;
   o.lifting.predict = parse_prediction(s.predict);
   o.lifting.update = parse_update(s.update);
@@ -82,8 +81,7 @@ void run_segment(const SegmentSettings& s) {
     for (const LevelSegmentation& L : seg.levels) {
       const std::filesystem::path ldir = tmp / fmt::format("level{}", L.level);
       std::filesystem::create_directories(ldir);
-      const MeshTopology topo = build_topology(L.mesh);
-      const auto colors = region_colors(topo, L.merged.regions, s.seed);
+      const auto colors = region_colors(L.topology, L.merged.regions, s.seed);
       MeshAttributes a;
       std::vector<std::int32_t> labels(L.merged.regions.face_region.begin(), L.merged.regions.face_region.end());
       for (int r : labels) a.face_colors.push_back(colors[r]);

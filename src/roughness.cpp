@@ -106,7 +106,8 @@ LevelRoughness level_roughness(const SubdivisionHierarchy& h, const TriangleMesh
   out.measures = measures;
   out.mesh.triangles = h.levels[j].triangles;
   out.mesh.positions = d.approximations[j];
-  const MeshTopology topo = build_topology(out.mesh);
+  out.topology = build_topology(out.mesh);
+  const MeshTopology& topo = out.topology;
 
   const double length_scale = options.length_scale > 0 ? options.length_scale : mean_half_edge_length(input);
   bool need_wavelet = false, need_curvature = false;

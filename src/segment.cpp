@@ -41,6 +41,7 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
     t0 = std::chrono::steady_clock::now();
     const LevelRoughness r = level_roughness(s.hierarchy, mesh, d, j, options.features, ropt);
     L.mesh = r.mesh;
+    L.topology = r.topology;
     const Index nv = L.mesh.num_vertices();
     const int dim = static_cast<int>(options.features.size());
     L.features.dimension = dim;
@@ -53,7 +54,7 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
     t0 = std::chrono::steady_clock::now();
     L.clustering = kmeans(L.features, options.kmeans);
     L.seconds_kmeans = seconds_since(t0);
-    const MeshTopology topo = build_topology(L.mesh);
+    const MeshTopology& topo = L.topology;
     t0 = std::chrono::steady_clock::now();
     L.grown = grow_regions(L.mesh, topo, L.clustering.label, L.features);
     L.seconds_growing = seconds_since(t0);

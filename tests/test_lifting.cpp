@@ -208,17 +208,8 @@ TEST(Lifting, MeanUpdateKeepsTheIntegralWeightedMeanOfEveryLevel) {
 
 TEST(Lifting, ResultsDoNotDependOnVertexOrderOrThreads) {
   const TriangleMesh mesh = make_example(ExampleShape::Sphere, {.levels = 5, .seed = 3}).mesh;  // 20k faces
-  std::mt19937 rng(9);
-  std::vector<Index> perm(mesh.num_vertices());
-  std::iota(perm.begin(), perm.end(), Index{0});
-  std::shuffle(perm.begin(), perm.end(), rng);
-  TriangleMesh other;
-  other.positions.resize(mesh.num_vertices());
-  for (Index v = 0; v < mesh.num_vertices(); ++v) other.positions[perm[v]] = mesh.positions[v];
-  other.triangles = mesh.triangles;
-  std::shuffle(other.triangles.begin(), other.triangles.end(), rng);
-  for (Triangle& t : other.triangles)
-    for (Index& v : t) v = perm[v];
+  std::vector<Index> perm;
+  const TriangleMesh other = test::shuffled(mesh, 9, &perm);
   const SubdivisionHierarchy ha = recover_hierarchy(mesh), hb = recover_hierarchy(other);
   for (Prediction p : kPredictions) {
     const LiftingOptions one{.predict = p, .update = Update::Mean, .threads = 1};

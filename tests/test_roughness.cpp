@@ -1,3 +1,5 @@
+#include "test_helpers.hpp"
+
 #include <rugosa/errors.hpp>
 #include <rugosa/examples.hpp>
 #include <rugosa/hierarchy.hpp>
@@ -88,15 +90,8 @@ TEST(Roughness, NormalizedMeasuresIgnoreRigidMotionAndScale) {
 
 TEST(Roughness, VertexOrderChangesNothing) {
   const Example ex = make_example(ExampleShape::Patch, {.levels = 3, .seed = 5});
-  std::mt19937 rng(4);
-  std::vector<Index> perm(ex.mesh.num_vertices());
-  std::iota(perm.begin(), perm.end(), Index{0});
-  std::shuffle(perm.begin(), perm.end(), rng);
-  TriangleMesh other;
-  other.positions.resize(perm.size());
-  for (Index v = 0; v < perm.size(); ++v) other.positions[perm[v]] = ex.mesh.positions[v];
-  for (Triangle t : ex.mesh.triangles) other.triangles.push_back({perm[t[0]], perm[t[1]], perm[t[2]]});
-  std::shuffle(other.triangles.begin(), other.triangles.end(), rng);
+  std::vector<Index> perm;
+  const TriangleMesh other = test::shuffled(ex.mesh, 4, &perm);
   const SubdivisionHierarchy ha = recover_hierarchy(ex.mesh), hb = recover_hierarchy(other);
   const WaveletDecomposition da = analyze(ha, ex.mesh, {}), db = analyze(hb, other, {});
   for (int j = 0; j < ha.depth(); ++j) {

@@ -117,6 +117,7 @@ struct RoughnessOptions {
 struct LevelRoughness {
   int level = 0;
   TriangleMesh mesh;                           ///< M^j (level-ordered vertices)
+  MeshTopology topology;                       ///< its adjacency
   std::vector<Measure> measures;
   std::vector<std::vector<double>> edge;       ///< [measure][e] for wavelet measures (empty for the others)
   std::vector<std::vector<double>> vertex;     ///< [measure][v], raw per-vertex values

@@ -28,6 +28,7 @@ struct SegmentOptions {
 struct LevelSegmentation {
   int level = 0;
   TriangleMesh mesh;                 ///< M^j (level-ordered vertices, canonical faces)
+  MeshTopology topology;             ///< its adjacency
   Features features;                 ///< the weighted, normalised features of M^j's vertices
   Clustering clustering;
   Regions grown;                     ///< after region growing
