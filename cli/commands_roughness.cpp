@@ -2,6 +2,7 @@
 // SVG plot of them.
 
 #include "commands.hpp"
+#include "figures.hpp"
 
 #include <rugosa/errors.hpp>
 #include <rugosa/hierarchy.hpp>
@@ -22,37 +23,7 @@
 namespace rugosa::cli {
 namespace {
 
-constexpr int kBins = 32;
-
-// Blue (0) - cyan - green - yellow - red (1): the usual scale of roughness maps (the paper's Fig. 4 legend).
-Rgb color_scale(double t) {
-  t = std::clamp(t, 0.0, 1.0);
-  const double r = std::clamp(std::min(4 * t - 1.5, -4 * t + 4.5), 0.0, 1.0);
-  const double g = std::clamp(std::min(4 * t - 0.5, -4 * t + 3.5), 0.0, 1.0);
-  const double b = std::clamp(std::min(4 * t + 0.5, -4 * t + 2.5), 0.0, 1.0);
-  return {static_cast<std::uint8_t>(std::lround(255 * r)), static_cast<std::uint8_t>(std::lround(255 * g)),
-          static_cast<std::uint8_t>(std::lround(255 * b))};
-}
-
-struct Histogram {
-  double low = 0, high = 1;
-  std::vector<std::size_t> counts;
-};
-Histogram histogram(const std::vector<double>& v, bool unit_range) {
-  Histogram h;
-  h.counts.assign(kBins, 0);
-  if (v.empty()) return h;
-  if (!unit_range) {
-    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-    h.low = *lo;
-    h.high = *hi > *lo ? *hi : *lo + 1;
-  }
-  for (double x : v) {
-    const int b = static_cast<int>((x - h.low) / (h.high - h.low) * kBins);
-    ++h.counts[std::clamp(b, 0, kBins - 1)];
-  }
-  return h;
-}
+constexpr int kBins = kHistogramBins;
 
 std::string svg_plot(int level, const std::vector<std::pair<std::string, Histogram>>& plots) {
   const int w = 260, hgt = 150, cols = 4;

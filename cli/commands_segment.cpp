@@ -1,6 +1,8 @@
 // rugosa segment: the whole pipeline, one segmentation per analysis level, carried to the input mesh.
 
 #include "commands.hpp"
+#include "figures.hpp"
+#include "report.hpp"
 
 #include <rugosa/compare.hpp>
 #include <rugosa/errors.hpp>
@@ -10,6 +12,7 @@
 #include <rugosa/validation.hpp>
 #include <rugosa/wavelet_io.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fmt/format.h>
@@ -26,9 +29,28 @@ struct SegmentSettings {
   int clusters = 2, regions = 10, color_level = -1;
   std::uint64_t seed = 1;
   double threshold = -1;
-  bool auto_threshold = false, snapshots = false;
+  bool auto_threshold = false, snapshots = false, report = false;
+  std::string up = "+Y";  // of the report's viewer
   std::vector<double> view = {35, 17};  // yaw, pitch in degrees
 };
+
+// One picture per view of a level: regions, K-means classes (blue = smoothest), and every kept measure.
+void write_level_snapshots(const std::filesystem::path& ldir, const LevelSegmentation& L, const MeshAttributes& a,
+                           const RenderOptions& view) {
+  write_png(ldir / "snapshot.png", render(L.mesh, a.face_colors, {}, view));
+  std::vector<Rgb> colors(L.mesh.num_vertices());
+  const int K = std::max(2, L.clustering.count);
+  for (Index v = 0; v < L.mesh.num_vertices(); ++v)
+    colors[v] = color_scale(static_cast<double>(L.clustering.label[v]) / (K - 1));
+  write_png(ldir / "snapshot-classes.png", render(L.mesh, {}, colors, view));
+  for (std::size_t m = 0; m < L.measures.size(); ++m) {
+    const auto& values = L.measure_values[m];
+    const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+    const double span = *hi > *lo ? *hi - *lo : 1.0;
+    for (Index v = 0; v < L.mesh.num_vertices(); ++v) colors[v] = color_scale((values[v] - *lo) / span);
+    write_png(ldir / fmt::format("snapshot-{}.png", measure_name(L.measures[m])), render(L.mesh, {}, colors, view));
+  }
+}
 
 void run_segment(const SegmentSettings& s) {
   const auto start = std::chrono::steady_clock::now();
@@ -86,9 +108,12 @@ void run_segment(const SegmentSettings& s) {
       std::vector<std::int32_t> labels(L.merged.regions.face_region.begin(), L.merged.regions.face_region.end());
       for (int r : labels) a.face_colors.push_back(colors[r]);
       a.face_integers.push_back({"label", labels});
+      for (std::size_t m = 0; m < L.measures.size(); ++m)
+        a.vertex_scalars.push_back({measure_name(L.measures[m]), L.measure_values[m]});
+      a.vertex_integers.push_back({"class", std::vector<std::int32_t>(L.clustering.label.begin(), L.clustering.label.end())});
       write_mesh(ldir / "mesh.ply", L.mesh, a);
       const RenderOptions view{.yaw = s.view[0] * M_PI / 180, .pitch = s.view[1] * M_PI / 180};
-      if (s.snapshots) write_png(ldir / "snapshot.png", render(L.mesh, a.face_colors, {}, view));
+      if (s.snapshots) write_level_snapshots(ldir, L, a, view);
       write_labels(ldir / "labels.seg", labels);
       write_labels(ldir / "labels-on-input.seg",
                    std::vector<std::int32_t>(L.labels_on_input.begin(), L.labels_on_input.end()));
@@ -127,9 +152,11 @@ void run_segment(const SegmentSettings& s) {
     summary["levels"] = levels;
     summary["seconds"]["total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     write_file_atomic(tmp / "summary.json", summary.dump(2) + "\n");
+    if (s.report) write_report(tmp, {.up = s.up});
   });
   fmt::print("{}: {} levels segmented into {}; input coloured by level {} in {}/input-segmented.ply\n", s.mesh,
              seg.levels.size(), s.dir, color_level, s.dir);
+  if (s.report) fmt::print("  report: {}/report.html\n", s.dir);
   for (const auto& L : seg.levels)
     fmt::print("  level {}: {} faces, {} clusters, {} regions\n", L.level, L.mesh.num_faces(), L.clustering.count,
                L.merged.regions.count);
@@ -192,7 +219,11 @@ void add_segment_command(CLI::App& app) {
   cmd->add_option("--threshold", s->threshold, "Stop merging when the smallest D_ij exceeds this")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--auto-threshold", s->auto_threshold, "Threshold from the D_ij distribution (median + 2 MAD)");
   cmd->add_option("--color-level", s->color_level, "Level whose segmentation colours input-segmented.ply (default J-2)");
-  cmd->add_flag("--snapshots", s->snapshots, "Also write level<j>/snapshot.png and input-segmented.png");
+  cmd->add_flag("--snapshots", s->snapshots,
+                "Also write PNG pictures: level<j>/snapshot.png (regions), snapshot-classes.png, "
+                "snapshot-<measure>.png, and input-segmented.png");
+  cmd->add_flag("--report", s->report, "Also write report.html: 3-D viewer, maps, histograms and tables (offline)");
+  cmd->add_option("--up", s->up, "Up axis of the report's viewer (+Y +Z +X -Y -Z -X)")->default_val("+Y")->transform(up_axis);
   cmd->add_option("--view", s->view, "Snapshot view: yaw,pitch in degrees")->delimiter(',')->expected(2);
   cmd->callback([s] { run_segment(*s); });
 }

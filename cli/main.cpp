@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   rugosa::cli::add_roughness_command(app);
   rugosa::cli::add_segment_command(app);
   rugosa::cli::add_compare_command(app);
+  rugosa::cli::add_report_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs what rugosa needs from Debian 12 (only what is missing) and builds it.
+# Installs what rugosa needs from Debian 12 (only what is missing) and from the npm registry (three.js and esbuild
+# for the report viewer; playwright-core for its browser test), then builds it.
 # Usage: scripts/setup.sh [--build-dir DIR] [--sanitize] [--bench] [--no-tests]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,18 +19,26 @@ while [ $# -gt 0 ]; do
 done
 
 packages=(g++ cmake make libeigen3-dev libfmt-dev libcli11-dev nlohmann-json3-dev zlib1g-dev)
-[ "$tests" = ON ] && packages+=(libgtest-dev libcgal-dev libopenmesh-dev)
+[ "$tests" = ON ] && packages+=(libgtest-dev libcgal-dev libopenmesh-dev chromium)
 [ "$bench" = ON ] && packages+=(libbenchmark-dev libopenmesh-dev libcgal-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+command -v node > /dev/null || missing+=(nodejs)
+command -v npm > /dev/null || missing+=(npm)
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing ${missing[*]}"
   sudo=""
   [ "$(id -u)" -ne 0 ] && sudo=sudo
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# The report's JavaScript dependencies, pinned by report/package-lock.json.
+if [ ! -f report/node_modules/.package-lock.json ] || [ report/package-lock.json -nt report/node_modules/.package-lock.json ]; then
+  echo "setup: installing the report viewer's npm packages (report/package-lock.json)"
+  (cd report && npm ci --no-audit --no-fund --loglevel=error > /dev/null)
 fi
 
 build_type=Release

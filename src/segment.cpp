@@ -3,6 +3,7 @@
 #include <rugosa/errors.hpp>
 #include <rugosa/segment.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <fmt/format.h>
 
@@ -35,13 +36,19 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
   RoughnessOptions ropt = options.roughness;
   if (ropt.length_scale <= 0) ropt.length_scale = mean_half_edge_length(mesh);
 
+  std::vector<Measure> measures = options.features;
+  for (Measure m : options.kept_measures)
+    if (std::find(measures.begin(), measures.end(), m) == measures.end()) measures.push_back(m);
+
   for (int j : levels) {
     LevelSegmentation L;
     L.level = j;
     t0 = std::chrono::steady_clock::now();
-    const LevelRoughness r = level_roughness(s.hierarchy, mesh, d, j, options.features, ropt);
-    L.mesh = r.mesh;
-    L.topology = r.topology;
+    LevelRoughness r = level_roughness(s.hierarchy, mesh, d, j, measures, ropt);
+    L.mesh = std::move(r.mesh);
+    L.topology = std::move(r.topology);
+    L.measures = measures;
+    L.measure_values = std::move(r.vertex);
     const Index nv = L.mesh.num_vertices();
     const int dim = static_cast<int>(options.features.size());
     L.features.dimension = dim;

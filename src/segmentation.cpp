@@ -375,25 +375,27 @@ std::vector<std::array<std::uint8_t, 3>> region_colors(const MeshTopology& topo,
     const int a = regions.face_region[topo.edge_faces[e][0]], b = regions.face_region[f2];
     if (a != b) adj[a].push_back(b), adj[b].push_back(a);
   }
-  std::vector<int> color(regions.count, -1);
+  std::vector<int> color(regions.count, -1), taken(palette.size(), 0);
   std::vector<std::array<std::uint8_t, 3>> out(regions.count);
   for (int r = 0; r < regions.count; ++r) {
     std::vector<int> used(palette.size(), 0);
     for (int s : adj[r])
       if (color[s] >= 0) ++used[color[s]];
-    int best = 0;
-    for (std::size_t k = 0; k < palette.size(); ++k)
-      if (used[k] < used[best] || (used[k] == used[best] && used[best] > 0 && k == 0)) best = static_cast<int>(k);
-    // The first unused colour after this region's seeded start, so that neighbours rarely match.
+    // From this region's seeded start: a colour no region has yet (so that up to 20 regions have 20 colours
+    // and a colour names a region), else one no neighbour has, else the one fewest neighbours have.
     const std::size_t start = splitmix64(rng) % palette.size();
-    for (std::size_t k = 0; k < palette.size(); ++k) {
-      const std::size_t c = (start + k) % palette.size();
-      if (used[c] == 0) {
-        best = static_cast<int>(c);
-        break;
+    int best = -1;
+    for (int pass = 0; pass < 2 && best < 0; ++pass)
+      for (std::size_t k = 0; k < palette.size(); ++k) {
+        const std::size_t c = (start + k) % palette.size();
+        if (used[c] == 0 && (pass == 1 || taken[c] == 0)) {
+          best = static_cast<int>(c);
+          break;
+        }
       }
-    }
+    if (best < 0) best = static_cast<int>(std::min_element(used.begin(), used.end()) - used.begin());
     color[r] = best;
+    ++taken[best];
     out[r] = palette[best];
   }
   return out;

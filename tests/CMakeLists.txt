@@ -44,3 +44,15 @@ if(CGAL_FOUND AND TARGET OpenMeshCore)
 else()
   message(WARNING "CGAL or OpenMesh not found: the peer subdivision tests are not built (scripts/setup.sh installs them)")
 endif()
+
+# The HTML report in a real browser: Debian's Chromium driven by playwright-core (report/node_modules).
+find_program(RUGOSA_NODE node)
+if(RUGOSA_NODE AND EXISTS ${PROJECT_SOURCE_DIR}/report/node_modules/playwright-core/package.json)
+  add_test(NAME report_in_browser
+    COMMAND ${RUGOSA_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/report.test.mjs $<TARGET_FILE:rugosa_cli>
+            ${CMAKE_CURRENT_BINARY_DIR}/browser-artifacts)
+  set_tests_properties(report_in_browser PROPERTIES TIMEOUT 300)
+else()
+  message(WARNING "Node.js or report/node_modules missing: the browser test of the report is not run "
+                  "(scripts/setup.sh installs them)")
+endif()

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <sys/wait.h>
@@ -330,6 +331,60 @@ TEST_F(Cli, SegmentWritesEveryLevelAndTheInputColoured) {
   EXPECT_NE(bad.err.find("0 subdivision levels"), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("remesh"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ / "t"));
+}
+
+TEST_F(Cli, SegmentKeepsMeasuresAndClassesAndTheReportCarriesThem) {
+  const fs::path mesh = dir_ / "sphere.ply";
+  ASSERT_EQ(run("example sphere --levels 3 -o \"" + mesh.string() + "\"").code, 0);
+  const fs::path out = dir_ / "seg";
+  CliResult r = run("segment \"" + mesh.string() + "\" -o \"" + out.string() + "\" --clusters 3 --snapshots");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  const std::vector<std::string> measures = {"log_norm", "angle_half", "norm", "angle_full"};
+  std::size_t expected_blob_bytes = 0;
+  for (const auto& l : summary["levels"]) {
+    const fs::path level = out / ("level" + std::to_string(l["level"].get<int>()));
+    const auto file = rugosa::read_mesh(level / "mesh.ply", {.attributes = true});
+    const auto& a = file.attributes;
+    ASSERT_EQ(a.vertex_scalars.size(), measures.size());
+    for (std::size_t m = 0; m < measures.size(); ++m) EXPECT_EQ(a.vertex_scalars[m].name, measures[m]);
+    ASSERT_EQ(a.vertex_integers.size(), 1u);
+    EXPECT_EQ(a.vertex_integers[0].name, "class");
+    std::set<int> classes(a.vertex_integers[0].values.begin(), a.vertex_integers[0].values.end());
+    EXPECT_EQ(static_cast<int>(classes.size()), l["clusters"].get<int>());
+    for (const char* picture : {"snapshot.png", "snapshot-classes.png", "snapshot-log_norm.png", "snapshot-angle_full.png"})
+      EXPECT_TRUE(fs::exists(level / picture)) << picture;
+    const std::size_t V = file.mesh.num_vertices(), F = file.mesh.num_faces();
+    expected_blob_bytes += 12 * V + 16 * F + 4 * measures.size() * V + V;
+  }
+
+  r = run("report \"" + out.string() + "\"");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string page = slurp(out / "report.html");
+  EXPECT_EQ(page.find("https://"), std::string::npos);  // nothing to fetch: it works offline
+  EXPECT_NE(page.find("id=\"rugosa-summary\""), std::string::npos);
+  // The levels' blobs hold exactly the documented arrays: base64 of 12V + 16F + 4MV + V bytes each.
+  std::size_t blob_bytes = 0;
+  for (std::size_t at = page.find("id=\"rugosa-blob-level"); at != std::string::npos;
+       at = page.find("id=\"rugosa-blob-level", at + 1)) {
+    const std::size_t begin = page.find('>', at) + 1, end = page.find('<', begin);
+    const std::string b64 = page.substr(begin, end - begin);
+    const std::size_t pad = b64.ends_with("==") ? 2 : b64.ends_with("=") ? 1 : 0;
+    blob_bytes += b64.size() / 4 * 3 - pad;
+  }
+  EXPECT_EQ(blob_bytes, expected_blob_bytes);
+  EXPECT_NE(page.find("id=\"rugosa-blob-input\""), std::string::npos);
+
+  r = run("report \"" + (dir_ / "nothing").string() + "\"");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "rugosa: error: " + (dir_ / "nothing" / "summary.json").string() +
+                       ": cannot open it: is this a `rugosa segment` output folder?\n");
+  {
+    std::ofstream(out / "summary.json") << "{\"levels\": [";
+  }
+  r = run("report \"" + out.string() + "\"");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find((out / "summary.json").string() + ": not valid JSON"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, CompareScoresTheSegmentationAgainstTheTruth) {

@@ -98,6 +98,39 @@ TEST(IoRoundTrip, AttributesAreWrittenAndSkippedOnRead) {
   EXPECT_THROW(encode_mesh(m, MeshFormat::Ply, a), InvalidArgument);
 }
 
+TEST(IoRoundTrip, PlyAttributesReadBackInBinaryAndAscii) {
+  const TriangleMesh m = test::tetrahedron();
+  MeshAttributes a;
+  a.vertex_colors = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {9, 9, 9}};
+  a.face_colors = {{1, 2, 3}, {4, 5, 6}, {7, 8, 9}, {10, 11, 12}};
+  a.vertex_scalars = {{"norm", {0.5, 1.5, 2.5, 3.5}}, {"angle", {0.25, 0, -1, 8}}};
+  a.vertex_integers = {{"class", {1, 0, 1, -7}}};
+  a.face_integers = {{"label", {0, 1, 1, 2}}};
+  a.face_scalars = {{"quality", {0.5, 0.25, 0.125, 4}}};
+  for (bool binary : {true, false}) {
+    WriteOptions w;
+    w.binary = binary;
+    const MeshFile f = read_mesh_from_memory(encode_mesh(m, MeshFormat::Ply, a, w), "mem",
+                                             {.format = MeshFormat::Ply, .attributes = true});
+    expect_same(m, f.mesh);
+    const MeshAttributes& b = f.attributes;
+    EXPECT_EQ(b.vertex_colors, a.vertex_colors);
+    EXPECT_EQ(b.face_colors, a.face_colors);
+    ASSERT_EQ(b.vertex_scalars.size(), 2u);
+    EXPECT_EQ(b.vertex_scalars[1].name, "angle");
+    EXPECT_EQ(b.vertex_scalars[1].values, a.vertex_scalars[1].values);
+    ASSERT_EQ(b.vertex_integers.size(), 1u);
+    EXPECT_EQ(b.vertex_integers[0].values, a.vertex_integers[0].values);
+    ASSERT_EQ(b.face_integers.size(), 1u);
+    EXPECT_EQ(b.face_integers[0].name, "label");
+    EXPECT_EQ(b.face_integers[0].values, a.face_integers[0].values);
+    ASSERT_EQ(b.face_scalars.size(), 1u);
+    EXPECT_EQ(b.face_scalars[0].values, a.face_scalars[0].values);
+  }
+  // Without the option nothing is kept.
+  EXPECT_TRUE(parse(encode_mesh(m, MeshFormat::Ply, a), MeshFormat::Ply).attributes.vertex_scalars.empty());
+}
+
 TEST(OffReader, VariantsCommentsAndColours) {
   const std::string coff =
       "# a comment\nCOFF 4 2 0 # counts on the keyword line\n"

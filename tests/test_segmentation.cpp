@@ -100,17 +100,26 @@ TEST(RegionGrowing, EveryFaceLabelledAndRegionsConnected) {
   EXPECT_EQ(grow_regions(m, t, one, f).count, 1);
 }
 
-TEST(RegionMerging, MeetsTheTargetExactlyAndKeepsRegionsConnected) {
-  TriangleMesh m = test::tetrahedron();
-  for (int i = 0; i < 3; ++i) m = subdivide_midpoint(m);
-  const MeshTopology t = build_topology(m);
-  Regions start;  // every face its own region
-  start.count = static_cast<int>(m.num_faces());
-  start.face_region.resize(m.num_faces());
-  std::iota(start.face_region.begin(), start.face_region.end(), 0);
+// A tetrahedron subdivided three times (256 faces), every face its own region, one feature: coordinate `axis`.
+struct SingletonRegions {
+  TriangleMesh m;
+  MeshTopology t;
+  Regions start;
   Features f;
-  f.dimension = 1;
-  for (Index v = 0; v < m.num_vertices(); ++v) f.values.push_back(m.positions[v].y());
+  explicit SingletonRegions(int axis) : m(test::tetrahedron()) {
+    for (int i = 0; i < 3; ++i) m = subdivide_midpoint(m);
+    t = build_topology(m);
+    start.count = static_cast<int>(m.num_faces());
+    start.face_region.resize(m.num_faces());
+    std::iota(start.face_region.begin(), start.face_region.end(), 0);
+    f.dimension = 1;
+    for (Index v = 0; v < m.num_vertices(); ++v) f.values.push_back(m.positions[v][axis]);
+  }
+};
+
+TEST(RegionMerging, MeetsTheTargetExactlyAndKeepsRegionsConnected) {
+  const SingletonRegions s(1);
+  const auto& [m, t, start, f] = s;
   for (int target : {1, 5, 17, 100}) {
     const MergeResult r = merge_regions(m, t, start, f, {.target_regions = target});
     EXPECT_EQ(r.regions.count, target);
@@ -122,6 +131,29 @@ TEST(RegionMerging, MeetsTheTargetExactlyAndKeepsRegionsConnected) {
   const MergeResult automatic = merge_regions(m, t, start, f, {.target_regions = 1, .automatic_threshold = true});
   EXPECT_GT(automatic.threshold_used, 0.0);
   EXPECT_GT(automatic.regions.count, 1);
+}
+
+TEST(RegionColors, DistinctUpToTwentyRegionsAndAdjacentRegionsAlwaysDiffer) {
+  const SingletonRegions s(0);
+  const auto& [m, t, start, f] = s;
+  for (int target : {2, 10, 20, 60}) {
+    for (std::uint64_t seed : {1, 2, 3}) {
+      const Regions r = merge_regions(m, t, start, f, {.target_regions = target}).regions;
+      const auto colors = region_colors(t, r, seed);
+      ASSERT_EQ(static_cast<int>(colors.size()), r.count);
+      const std::set<std::array<std::uint8_t, 3>> distinct(colors.begin(), colors.end());
+      if (target <= 20) {
+        EXPECT_EQ(static_cast<int>(distinct.size()), target) << "seed " << seed;
+      }
+      for (Index e = 0; e < t.num_edges(); ++e) {
+        const Index g = t.edge_faces[e][1];
+        const int a = r.face_region[t.edge_faces[e][0]], b = r.face_region[g];
+        if (a != b) {
+          EXPECT_NE(colors[a], colors[b]) << "regions " << a << " and " << b;
+        }
+      }
+    }
+  }
 }
 
 TEST(Segment, ExamplesSeparateRoughFromSmooth) {

@@ -30,21 +30,8 @@ std::optional<MeshFormat> format_from_extension(const std::filesystem::path& pat
 struct ReadOptions {
   std::optional<MeshFormat> format;  ///< default: from the extension, else from the content
   bool triangulate = false;          ///< fan-split convex polygons instead of rejecting non-triangles
+  bool attributes = false;           ///< PLY: also read the other vertex and face properties (MeshFile::attributes)
 };
-
-/// A mesh read from a file.
-struct MeshFile {
-  TriangleMesh mesh;
-  MeshFormat format = MeshFormat::Off;      ///< format the file was read as
-  Precision precision = Precision::Float64;  ///< coordinate precision of the file (binary PLY/STL: as stored)
-  std::size_t polygons_split = 0;           ///< polygons fan-split by ReadOptions::triangulate
-};
-
-/// Reads a mesh file. \throw InputError on any problem with the file.
-MeshFile read_mesh(const std::filesystem::path& path, const ReadOptions& options = {});
-
-/// Reads a mesh from bytes in memory; `name` is used in messages. \throw InputError.
-MeshFile read_mesh_from_memory(std::string_view bytes, const std::string& name, const ReadOptions& options);
 
 /// A named per-element scalar signal, written as a PLY property of that name.
 struct NamedScalars {
@@ -63,9 +50,27 @@ struct MeshAttributes {
   std::vector<Rgb> vertex_colors;
   std::vector<Rgb> face_colors;
   std::vector<NamedScalars> vertex_scalars;
+  std::vector<NamedIntegers> vertex_integers;
   std::vector<NamedScalars> face_scalars;
   std::vector<NamedIntegers> face_integers;
 };
+
+/// A mesh read from a file.
+struct MeshFile {
+  TriangleMesh mesh;
+  MeshFormat format = MeshFormat::Off;      ///< format the file was read as
+  Precision precision = Precision::Float64;  ///< coordinate precision of the file (binary PLY/STL: as stored)
+  std::size_t polygons_split = 0;           ///< polygons fan-split by ReadOptions::triangulate
+  /// With ReadOptions::attributes, a PLY file's other scalar properties: `red green blue` as colours, integer
+  /// types as integers, floating-point types as scalars. Face properties are dropped when polygons were split.
+  MeshAttributes attributes;
+};
+
+/// Reads a mesh file. \throw InputError on any problem with the file.
+MeshFile read_mesh(const std::filesystem::path& path, const ReadOptions& options = {});
+
+/// Reads a mesh from bytes in memory; `name` is used in messages. \throw InputError.
+MeshFile read_mesh_from_memory(std::string_view bytes, const std::string& name, const ReadOptions& options);
 
 /// Options of write_mesh().
 struct WriteOptions {

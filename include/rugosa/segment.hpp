@@ -22,6 +22,8 @@ struct SegmentOptions {
   MergeOptions merge;
   RoughnessOptions roughness;
   std::vector<int> levels;  ///< analysis levels to segment (default: all, 0..J-1)
+  /// Measures kept per level besides the features, for pictures and the report (LevelSegmentation::measures).
+  std::vector<Measure> kept_measures = {Measure::Norm, Measure::LogNorm, Measure::AngleHalf, Measure::AngleFull};
 };
 
 /// The segmentation of one level M^j.
@@ -30,6 +32,8 @@ struct LevelSegmentation {
   TriangleMesh mesh;                 ///< M^j (level-ordered vertices, canonical faces)
   MeshTopology topology;             ///< its adjacency
   Features features;                 ///< the weighted, normalised features of M^j's vertices
+  std::vector<Measure> measures;     ///< the features, then the other kept measures
+  std::vector<std::vector<double>> measure_values;  ///< [measure][v]: raw per-vertex values on M^j
   Clustering clustering;
   Regions grown;                     ///< after region growing
   MergeResult merged;                ///< after merging: the final regions

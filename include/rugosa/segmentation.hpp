@@ -80,7 +80,8 @@ struct MergeResult {
 MergeResult merge_regions(const TriangleMesh& mesh, const MeshTopology& topology, const Regions& regions,
                           const Features& features, const MergeOptions& options = {});
 
-/// Colours for regions: adjacent regions get clearly different colours from a seeded palette.
+/// Colours for regions from a seeded palette of 20: distinct for up to 20 regions, and adjacent regions always
+/// differ while the palette allows.
 std::vector<std::array<std::uint8_t, 3>> region_colors(const MeshTopology& topology, const Regions& regions,
                                                        std::uint64_t seed = 1);
 

@@ -180,6 +180,7 @@ std::string encode_mesh(const TriangleMesh& mesh, MeshFormat format, const MeshA
   check(attributes.vertex_colors.size(), mesh.num_vertices(), "vertex colours");
   check(attributes.face_colors.size(), mesh.num_faces(), "face colours");
   for (const auto& s : attributes.vertex_scalars) check(s.values.size(), mesh.num_vertices(), "vertex " + s.name);
+  for (const auto& s : attributes.vertex_integers) check(s.values.size(), mesh.num_vertices(), "vertex " + s.name);
   for (const auto& s : attributes.face_scalars) check(s.values.size(), mesh.num_faces(), "face " + s.name);
   for (const auto& s : attributes.face_integers) check(s.values.size(), mesh.num_faces(), "face " + s.name);
   switch (format) {

@@ -1,9 +1,10 @@
 // PLY reader (Turk 1994): ASCII, binary little and big endian; x, y, z of any scalar type; faces as a list
 // property `vertex_indices` (or `vertex_index`) with any count and index types. Other elements and
-// properties are skipped. Fast paths for fixed-size vertex records and plain triangle lists.
+// properties are skipped, or kept as attributes on request. Fast paths for fixed-size vertex records and plain triangle lists.
 
 #include "io/io_internal.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cstring>
 #include <fmt/format.h>
@@ -99,7 +100,8 @@ bool is_integer(PlyType t) { return t != PlyType::Float32 && t != PlyType::Float
 class PlyReader {
  public:
   PlyReader(std::string_view bytes, const std::string& name, const ReadOptions& options)
-      : bytes_(bytes), name_(name), cur_(bytes, name), sink_(out_.mesh, options.triangulate) {
+      : bytes_(bytes), name_(name), cur_(bytes, name), sink_(out_.mesh, options.triangulate),
+        keep_attributes_(options.attributes) {
     out_.format = MeshFormat::Ply;
   }
 
@@ -121,6 +123,7 @@ class PlyReader {
                        fmt::format("face uses vertex {} but there are {} vertices", max_index_,
                                    out_.mesh.positions.size()));
     out_.polygons_split = sink_.finish(name_);
+    if (keep_attributes_) collect_attributes();
     return std::move(out_);
   }
 
@@ -207,6 +210,7 @@ class PlyReader {
       if (have_vertices_) throw InputError(name_, e.location, "second vertex element");
       r.is_vertex = true;
       have_vertices_ = true;
+      if (keep_attributes_) capture(e, vertex_, {r.x, r.y, r.z});
       const PlyType tx = e.props[r.x].type;
       out_.precision = (tx == PlyType::Float32 && e.props[r.y].type == tx && e.props[r.z].type == tx)
                            ? Precision::Float32
@@ -219,8 +223,62 @@ class PlyReader {
       if (!is_integer(e.props[r.indices].type))
         throw InputError(name_, e.location, "face vertex indices of a floating-point type");
       r.is_face = true;
+      if (keep_attributes_) capture(e, face_, {r.indices});
     }
     return r;
+  }
+
+  // Kept properties of one element: the values of property k in values[k] (empty when not kept).
+  struct Captured {
+    const Element* element = nullptr;
+    std::vector<std::vector<double>> values;
+  };
+  void capture(const Element& e, Captured& c, std::initializer_list<int> skip) {
+    c.element = &e;
+    c.values.assign(e.props.size(), {});
+    keep_.assign(e.props.size(), false);
+    for (std::size_t k = 0; k < e.props.size(); ++k) {
+      if (e.props[k].is_list || std::find(skip.begin(), skip.end(), static_cast<int>(k)) != skip.end()) continue;
+      keep_[k] = true;
+      c.values[k].reserve(e.count);
+    }
+  }
+  void keep_value(const Roles& r, std::size_t k, double v) {
+    Captured* c = r.is_vertex ? &vertex_ : r.is_face ? &face_ : nullptr;
+    if (c && k < keep_.size() && keep_[k]) c->values[k].push_back(v);
+  }
+
+  void collect_attributes() {
+    auto take = [](Captured& c, std::vector<Rgb>& colors, std::vector<NamedScalars>& scalars,
+                   std::vector<NamedIntegers>& integers) {
+      if (!c.element) return;
+      const Element& e = *c.element;
+      const int rgb[3] = {e.find("red"), e.find("green"), e.find("blue")};
+      const bool have_rgb = rgb[0] >= 0 && rgb[1] >= 0 && rgb[2] >= 0 && !c.values[rgb[0]].empty() &&
+                            !c.values[rgb[1]].empty() && !c.values[rgb[2]].empty();
+      if (have_rgb) {
+        colors.resize(c.values[rgb[0]].size());
+        for (std::size_t i = 0; i < colors.size(); ++i)
+          for (int ch = 0; ch < 3; ++ch)
+            colors[i][ch] = static_cast<std::uint8_t>(std::clamp(c.values[rgb[ch]][i], 0.0, 255.0));
+      }
+      for (std::size_t k = 0; k < e.props.size(); ++k) {
+        if (c.values[k].empty() || (have_rgb && (static_cast<int>(k) == rgb[0] || static_cast<int>(k) == rgb[1] ||
+                                                 static_cast<int>(k) == rgb[2])))
+          continue;
+        if (is_integer(e.props[k].type)) {
+          NamedIntegers n{e.props[k].name, {}};
+          n.values.reserve(c.values[k].size());
+          for (double v : c.values[k]) n.values.push_back(static_cast<std::int32_t>(std::clamp(v, -2147483648.0, 2147483647.0)));
+          integers.push_back(std::move(n));
+        } else {
+          scalars.push_back({e.props[k].name, std::move(c.values[k])});
+        }
+      }
+    };
+    MeshAttributes& a = out_.attributes;
+    take(vertex_, a.vertex_colors, a.vertex_scalars, a.vertex_integers);
+    if (out_.polygons_split == 0) take(face_, a.face_colors, a.face_scalars, a.face_integers);
   }
 
   // Where an error at `at` is, as the user sees it.
@@ -285,6 +343,9 @@ class PlyReader {
           }
           if (!v.allFinite())
             fail_byte(static_cast<std::size_t>(p - bytes_.data()), fmt::format("vertex {} has a non-finite coordinate", i));
+          if (keep_attributes_)
+            for (std::size_t k = 0, o = 0; k < e.props.size(); o += type_size(e.props[k].type), ++k)
+              keep_value(r, k, load(p + o, e.props[k].type, swap));
         }
       }
       body_ += e.count * stride;
@@ -323,6 +384,7 @@ class PlyReader {
         const Property& prop = e.props[k];
         if (!prop.is_list) {
           need(type_size(prop.type), i);
+          if (keep_attributes_) keep_value(r, k, load(p, prop.type, swap));
           p += type_size(prop.type);
           continue;
         }
@@ -363,6 +425,7 @@ class PlyReader {
           cur_.fail(fmt::format("unexpected end of file in {} {} of {}", e.name, i, e.count));
         if (!prop.is_list) {
           const double v = cur_.number("a number");
+          if (keep_attributes_) keep_value(r, k, v);
           if (r.is_vertex) {
             if (static_cast<int>(k) == r.x) out_.mesh.positions[i].x() = v;
             if (static_cast<int>(k) == r.y) out_.mesh.positions[i].y() = v;
@@ -402,6 +465,9 @@ class PlyReader {
   bool have_vertices_ = false;
   Index max_index_ = kNone;
   const char* max_index_at_ = nullptr;
+  bool keep_attributes_ = false;
+  std::vector<bool> keep_;  // of the element being read
+  Captured vertex_, face_;
 };
 
 }  // namespace

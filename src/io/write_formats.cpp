@@ -98,6 +98,7 @@ std::string encode_ply(const TriangleMesh& mesh, const MeshAttributes& a, const 
   for (const char* c : {"x", "y", "z"}) out += std::string("property ") + coord + " " + c + "\n";
   if (!a.vertex_colors.empty()) out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   for (const auto& s : a.vertex_scalars) out += "property float " + s.name + "\n";
+  for (const auto& s : a.vertex_integers) out += "property int " + s.name + "\n";
   out += "element face " + std::to_string(mesh.num_faces()) + "\n";
   out += "property list uchar int vertex_indices\n";
   if (!a.face_colors.empty()) out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
@@ -105,7 +106,8 @@ std::string encode_ply(const TriangleMesh& mesh, const MeshAttributes& a, const 
   for (const auto& s : a.face_scalars) out += "property float " + s.name + "\n";
   out += "end_header\n";
 
-  const std::size_t vbytes = (single ? 12 : 24) + 3 * !a.vertex_colors.empty() + 4 * a.vertex_scalars.size();
+  const std::size_t vbytes =
+      (single ? 12 : 24) + 3 * !a.vertex_colors.empty() + 4 * (a.vertex_scalars.size() + a.vertex_integers.size());
   const std::size_t fbytes = 13 + 3 * !a.face_colors.empty() + 4 * (a.face_integers.size() + a.face_scalars.size());
   out.reserve(out.size() + (binary ? 1 : 3) * (mesh.num_vertices() * vbytes + mesh.num_faces() * fbytes));
   auto scalar = [&](double v) {
@@ -114,6 +116,14 @@ std::string encode_ply(const TriangleMesh& mesh, const MeshAttributes& a, const 
     else {
       out += ' ';
       append_number(out, static_cast<float>(v));
+    }
+  };
+  auto integer = [&](std::int32_t v) {
+    if (binary)
+      put(out, v);
+    else {
+      out += ' ';
+      append_number(out, std::int64_t{v});
     }
   };
   for (Index v = 0; v < mesh.num_vertices(); ++v) {
@@ -132,6 +142,7 @@ std::string encode_ply(const TriangleMesh& mesh, const MeshAttributes& a, const 
       if (!a.vertex_colors.empty()) append_rgb(out, a.vertex_colors[v]);
     }
     for (const auto& s : a.vertex_scalars) scalar(s.values[v]);
+    for (const auto& s : a.vertex_integers) integer(s.values[v]);
     if (!binary) out += '\n';
   }
   for (Index f = 0; f < mesh.num_faces(); ++f) {

@@ -1,0 +1,27 @@
+#pragma once
+// What the CLI's pictures share: the colour scale of roughness maps and value histograms.
+
+#include <rugosa/io.hpp>
+
+#include <cstddef>
+#include <vector>
+
+namespace rugosa::cli {
+
+/// Bins of every histogram rugosa writes (CSV, SVG, the report).
+constexpr int kHistogramBins = 32;
+
+/// Blue (0) - cyan - green - yellow - red (1): the usual scale of roughness maps (the paper's Fig. 4 legend).
+/// The report's viewer (report/src/viewer.js, colorScale) uses the same formula.
+Rgb color_scale(double t);
+
+/// Counts of values in kHistogramBins equal bins over [low, high].
+struct Histogram {
+  double low = 0, high = 1;
+  std::vector<std::size_t> counts;
+};
+
+/// The histogram over [0, 1] (unit_range) or over [min, max] of the values.
+Histogram histogram(const std::vector<double>& values, bool unit_range);
+
+}  // namespace rugosa::cli
