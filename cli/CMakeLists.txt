@@ -24,7 +24,7 @@ add_custom_command(OUTPUT ${report_assets}
   VERBATIM)
 
 add_executable(rugosa_cli main.cpp commands_mesh.cpp commands_wavelet.cpp commands_roughness.cpp commands_segment.cpp
-               commands_report.cpp figures.cpp report.cpp ${report_assets})
+               commands_report.cpp commands_remesh.cpp remesh_report.cpp figures.cpp report.cpp ${report_assets})
 set_target_properties(rugosa_cli PROPERTIES OUTPUT_NAME rugosa)
 target_include_directories(rugosa_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rugosa_cli PRIVATE rugosa::rugosa CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt

@@ -17,5 +17,6 @@ void add_roughness_command(CLI::App& app);
 void add_segment_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_report_command(CLI::App& app);
+void add_remesh_command(CLI::App& app);
 
 }  // namespace rugosa::cli

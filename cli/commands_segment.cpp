@@ -2,6 +2,7 @@
 
 #include "commands.hpp"
 #include "figures.hpp"
+#include "remesh_report.hpp"
 #include "report.hpp"
 
 #include <rugosa/compare.hpp>
@@ -17,6 +18,7 @@
 #include <cstdio>
 #include <fmt/format.h>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 namespace rugosa::cli {
@@ -29,7 +31,9 @@ struct SegmentSettings {
   int clusters = 2, regions = 10, color_level = -1;
   std::uint64_t seed = 1;
   double threshold = -1;
-  bool auto_threshold = false, snapshots = false, report = false;
+  bool auto_threshold = false, snapshots = false, report = false, remesh = false;
+  int remesh_levels = 4;
+  std::size_t base_faces = 0;
   std::string up = "+Y";  // of the report's viewer
   std::vector<double> view = {35, 17};  // yaw, pitch in degrees
 };
@@ -57,6 +61,12 @@ void run_segment(const SegmentSettings& s) {
   const MeshFile file = read_mesh(s.mesh);
   const double seconds_read = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   require_manifold(file.mesh, s.mesh);
+  // With --remesh the pipeline runs on a semi-regular remeshing, and the labels come back to the original.
+  std::optional<RemeshResult> remeshed;
+  if (s.remesh)
+    remeshed = remesh_with_progress(file.mesh, s.mesh, {.levels = s.remesh_levels, .base_faces = s.base_faces});
+  const TriangleMesh& mesh = remeshed ? remeshed->mesh : file.mesh;
+  const nlohmann::ordered_json remesh_json = remeshed ? remesh_report(file.mesh, *remeshed, s.remesh_levels) : nullptr;
   SegmentOptions o;
   o.lifting.predict = parse_prediction(s.predict);
   o.lifting.update = parse_update(s.update);
@@ -75,13 +85,13 @@ void run_segment(const SegmentSettings& s) {
       throw InvalidArgument("--level must be a level number or all, not '" + s.level + "'");
     }
   }
-  const bool verbose = file.mesh.num_faces() >= 100000;
-  if (verbose) std::fprintf(stderr, "rugosa: segmenting %u faces...\n", file.mesh.num_faces());
+  const bool verbose = mesh.num_faces() >= 100000;
+  if (verbose) std::fprintf(stderr, "rugosa: segmenting %u faces...\n", mesh.num_faces());
   Segmentation seg;
   try {
-    seg = segment(file.mesh, o);
+    seg = segment(mesh, o);
   } catch (const MeshError& e) {
-    throw MeshError(s.mesh + ": " + e.what() + "; remesh it into a semi-regular mesh first");
+    throw MeshError(s.mesh + ": " + e.what() + "; rerun with --remesh to segment a semi-regular remeshing of it");
   }
   const int J = seg.hierarchy.depth();
   int color_level = s.color_level >= 0 ? s.color_level : std::max(0, J - 2);
@@ -92,7 +102,12 @@ void run_segment(const SegmentSettings& s) {
   write_folder(s.dir, [&](const std::filesystem::path& tmp) {
     nlohmann::ordered_json summary;
     summary["input"] = s.mesh;
-    summary["faces"] = file.mesh.num_faces();
+    summary["faces"] = mesh.num_faces();
+    if (remeshed) {
+      summary["original_faces"] = file.mesh.num_faces();
+      summary["remesh"] = remesh_json;
+      write_mesh(tmp / "remeshed.ply", mesh);
+    }
     summary["subdivision_levels"] = J;
     summary["parameters"] = {{"predict", s.predict}, {"update", s.update}, {"features", s.features},
                              {"weights", s.weights}, {"clusters", s.clusters}, {"regions", s.regions},
@@ -121,8 +136,18 @@ void run_segment(const SegmentSettings& s) {
         MeshAttributes in;
         for (int r : L.labels_on_input) in.face_colors.push_back(colors[r]);
         in.face_integers.push_back({"label", std::vector<std::int32_t>(L.labels_on_input.begin(), L.labels_on_input.end())});
-        write_mesh(tmp / "input-segmented.ply", file.mesh, in);
-        if (s.snapshots) write_png(tmp / "input-segmented.png", render(file.mesh, in.face_colors, {}, view));
+        write_mesh(tmp / "input-segmented.ply", mesh, in);
+        if (s.snapshots) write_png(tmp / "input-segmented.png", render(mesh, in.face_colors, {}, view));
+        if (remeshed) {
+          // Each original face takes the label of the remeshed surface nearest to its centroid.
+          const std::vector<int> back = transfer_face_labels(mesh, L.labels_on_input, file.mesh);
+          MeshAttributes orig;
+          for (int r : back) orig.face_colors.push_back(colors[r]);
+          orig.face_integers.push_back({"label", std::vector<std::int32_t>(back.begin(), back.end())});
+          write_mesh(tmp / "original-segmented.ply", file.mesh, orig);
+          write_labels(tmp / "labels-on-original.seg", orig.face_integers[0].values);
+          if (s.snapshots) write_png(tmp / "original-segmented.png", render(file.mesh, orig.face_colors, {}, view));
+        }
       }
       // Per region: faces, area, mean roughness (the mean of the first feature over its faces' vertices).
       const int R = L.merged.regions.count;
@@ -157,6 +182,11 @@ void run_segment(const SegmentSettings& s) {
   fmt::print("{}: {} levels segmented into {}; input coloured by level {} in {}/input-segmented.ply\n", s.mesh,
              seg.levels.size(), s.dir, color_level, s.dir);
   if (s.report) fmt::print("  report: {}/report.html\n", s.dir);
+  if (remeshed)
+    fmt::print("  remeshed ({} faces) in {}/remeshed.ply; labels on the original's {} faces in {}/labels-on-original.seg "
+               "and original-segmented.ply\n{}",
+               mesh.num_faces(), s.dir, file.mesh.num_faces(), s.dir,
+               remesh_report_text(remesh_json));
   for (const auto& L : seg.levels)
     fmt::print("  level {}: {} faces, {} clusters, {} regions\n", L.level, L.mesh.num_faces(), L.clustering.count,
                L.merged.regions.count);
@@ -223,6 +253,10 @@ void add_segment_command(CLI::App& app) {
                 "Also write PNG pictures: level<j>/snapshot.png (regions), snapshot-classes.png, "
                 "snapshot-<measure>.png, and input-segmented.png");
   cmd->add_flag("--report", s->report, "Also write report.html: 3-D viewer, maps, histograms and tables (offline)");
+  cmd->add_flag("--remesh", s->remesh,
+                "Segment a semi-regular remeshing (see rugosa remesh) and carry the labels back to this mesh");
+  cmd->add_option("--remesh-levels", s->remesh_levels, "Levels of the remeshing")->default_val(4)->check(CLI::Range(1, 8));
+  cmd->add_option("--base-faces", s->base_faces, "Faces of the remeshing's base mesh (default: input faces / 16)");
   cmd->add_option("--up", s->up, "Up axis of the report's viewer (+Y +Z +X -Y -Z -X)")->default_val("+Y")->transform(up_axis);
   cmd->add_option("--view", s->view, "Snapshot view: yaw,pitch in degrees")->delimiter(',')->expected(2);
   cmd->callback([s] { run_segment(*s); });

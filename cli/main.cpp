@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   rugosa::cli::add_segment_command(app);
   rugosa::cli::add_compare_command(app);
   rugosa::cli::add_report_command(app);
+  rugosa::cli::add_remesh_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

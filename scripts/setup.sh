@@ -18,7 +18,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 
-packages=(g++ cmake make libeigen3-dev libfmt-dev libcli11-dev nlohmann-json3-dev zlib1g-dev)
+packages=(g++ cmake make libeigen3-dev libfmt-dev libcli11-dev nlohmann-json3-dev zlib1g-dev libcgal-dev)
 [ "$tests" = ON ] && packages+=(libgtest-dev libcgal-dev libopenmesh-dev chromium)
 [ "$bench" = ON ] && packages+=(libbenchmark-dev libopenmesh-dev libcgal-dev)
 missing=()

@@ -13,6 +13,7 @@ add_library(rugosa
   segment.cpp
   render.cpp
   compare.cpp
+  remesh.cpp
   examples.cpp
   io/io.cpp
   io/read_off.cpp
@@ -32,3 +33,5 @@ find_package(ZLIB REQUIRED)
 target_link_libraries(rugosa PUBLIC Eigen3::Eigen Threads::Threads PRIVATE fmt::fmt ZLIB::ZLIB
                       $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:rugosa_warnings>)
 set_target_properties(rugosa PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# CGAL's Garland-Heckbert quadrics use Eigen 4x4 matrices that GCC 12 wrongly thinks uninitialised.
+set_source_files_properties(remesh.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")

@@ -12,6 +12,7 @@ add_executable(rugosa_tests
   test_segmentation.cpp
   test_cli.cpp
   test_cgal_data.cpp
+  test_remesh.cpp
 )
 target_link_libraries(rugosa_tests PRIVATE rugosa::rugosa GTest::gtest_main nlohmann_json::nlohmann_json
                       rugosa_warnings)

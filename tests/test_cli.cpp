@@ -387,6 +387,29 @@ TEST_F(Cli, SegmentKeepsMeasuresAndClassesAndTheReportCarriesThem) {
   EXPECT_NE(r.err.find((out / "summary.json").string() + ": not valid JSON"), std::string::npos) << r.err;
 }
 
+TEST_F(Cli, RemeshAndSegmentTheOriginal) {
+  const fs::path tetra = tetrahedron_file();
+  const fs::path out = dir_ / "tetra-sr.ply";
+  CliResult r = run("remesh \"" + tetra.string() + "\" -o \"" + out.string() + "\" --levels 3 --base-faces 4 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto report = nlohmann::json::parse(r.out);
+  EXPECT_EQ(report["recovered_levels"], 3);
+  EXPECT_EQ(report["output"]["faces"], 256);
+  EXPECT_EQ(report["flipped_faces"], 0);
+  EXPECT_EQ(report["topology"]["output"]["genus"], 0);
+  EXPECT_EQ(rugosa::read_mesh(out).mesh.num_faces(), 256u);
+
+  const fs::path seg = dir_ / "seg";
+  r = run("segment \"" + tetra.string() + "\" -o \"" + seg.string() + "\" --remesh --remesh-levels 3 --base-faces 4 --regions 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(rugosa::read_labels(seg / "labels-on-original.seg").size(), 4u);
+  EXPECT_EQ(rugosa::read_mesh(seg / "original-segmented.ply").mesh.num_faces(), 4u);
+  EXPECT_EQ(rugosa::read_mesh(seg / "remeshed.ply").mesh.num_faces(), 256u);
+  const auto summary = nlohmann::json::parse(slurp(seg / "summary.json"));
+  EXPECT_EQ(summary["original_faces"], 4);
+  EXPECT_EQ(summary["remesh"]["levels"], 3);
+}
+
 TEST_F(Cli, CompareScoresTheSegmentationAgainstTheTruth) {
   const fs::path mesh = dir_ / "sphere.ply";
   ASSERT_EQ(run("example sphere --levels 4 -o \"" + mesh.string() + "\"").code, 0);

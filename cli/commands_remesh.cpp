@@ -1,0 +1,45 @@
+// rugosa remesh: any manifold triangle mesh into a semi-regular one, with a quality report.
+
+#include "commands.hpp"
+#include "remesh_report.hpp"
+
+#include <rugosa/errors.hpp>
+#include <rugosa/hierarchy.hpp>
+#include <rugosa/io.hpp>
+#include <rugosa/validation.hpp>
+
+#include <fmt/format.h>
+#include <memory>
+
+namespace rugosa::cli {
+
+void add_remesh_command(CLI::App& app) {
+  struct Settings {
+    std::string input, output;
+    int levels = 4;
+    std::size_t base_faces = 0;
+    bool json = false;
+  };
+  auto s = std::make_shared<Settings>();
+  CLI::App* cmd = app.add_subcommand("remesh", "Remesh any manifold triangle mesh into a semi-regular mesh");
+  cmd->add_option("input", s->input, "Mesh to remesh")->required();
+  cmd->add_option("-o,--output", s->output, "Semi-regular mesh to write (OFF, OBJ, PLY, STL)")->required();
+  cmd->add_option("--levels", s->levels, "Rounds of 1-to-4 subdivision over the base mesh")
+      ->default_val(4)
+      ->check(CLI::Range(1, 8));
+  cmd->add_option("--base-faces", s->base_faces, "Faces of the base mesh (default: the input's faces / 16)");
+  cmd->add_flag("--json", s->json, "Print the quality report as one JSON object");
+  cmd->callback([s] {
+    const MeshFile file = read_mesh(s->input);
+    require_manifold(file.mesh, s->input);
+    const RemeshResult r = remesh_with_progress(file.mesh, s->input, {.levels = s->levels, .base_faces = s->base_faces});
+    write_mesh(s->output, r.mesh);
+    const nlohmann::ordered_json report = remesh_report(file.mesh, r, s->levels);
+    if (s->json)
+      fmt::print("{}\n", report.dump(2));
+    else
+      fmt::print("{}: remeshed into {}\n{}", s->input, s->output, remesh_report_text(report));
+  });
+}
+
+}  // namespace rugosa::cli

@@ -1,0 +1,78 @@
+#include "remesh_report.hpp"
+
+#include <rugosa/errors.hpp>
+#include <rugosa/hierarchy.hpp>
+#include <rugosa/validation.hpp>
+
+#include <cstdio>
+#include <fmt/format.h>
+#include <unistd.h>
+
+namespace rugosa::cli {
+
+RemeshResult remesh_with_progress(const TriangleMesh& input, const std::string& source, RemeshOptions options) {
+  if (input.num_faces() >= 20000) {
+    const bool tty = isatty(fileno(stderr)) != 0;
+    options.progress = [tty, last = -1](double f) mutable {
+      const int pc = static_cast<int>(f * 100);
+      if (pc == last || (!tty && pc / 25 == last / 25 && pc != 100)) return;
+      last = pc;
+      const int bar = pc * 30 / 100;
+      std::fprintf(stderr, "%srugosa: remeshing [%.*s%*s] %3d%%%s", tty ? "\r" : "", bar,
+                   "##############################", 30 - bar, "", pc, tty && pc < 100 ? "" : "\n");
+      std::fflush(stderr);
+    };
+  }
+  try {
+    return remesh(input, options);
+  } catch (const MeshError& e) {
+    throw MeshError(source + ": " + e.what());
+  }
+}
+
+nlohmann::ordered_json remesh_report(const TriangleMesh& input, const RemeshResult& r, int levels) {
+  const ValidationReport vi = validate(input), vo = validate(r.mesh);
+  const SubdivisionHierarchy h = recover_hierarchy(r.mesh);
+  auto topology = [](const ValidationReport& v) {
+    return nlohmann::ordered_json{{"genus", v.genus}, {"components", v.components}, {"boundary_loops", v.boundary_loops}};
+  };
+  const RemeshQuality& q = r.quality;
+  return {{"levels", levels},
+          {"recovered_levels", h.depth()},
+          {"base", {{"vertices", r.base.num_vertices()}, {"faces", r.base.num_faces()}}},
+          {"output", {{"vertices", r.mesh.num_vertices()}, {"faces", r.mesh.num_faces()}}},
+          {"hausdorff_percent_of_diagonal",
+           {{"max", q.max_percent},
+            {"rms", q.rms_percent},
+            {"input_to_output_max", q.input_to_output_max_percent},
+            {"output_to_input_max", q.output_to_input_max_percent}}},
+          {"diagonal", q.diagonal},
+          {"flipped_faces", q.flipped_faces},
+          {"degenerate_faces", q.degenerate_faces},
+          {"new_vertices", {{"along_normal", r.along_normal}, {"closest_point", r.closest_point},
+                            {"kept_prediction", r.kept_prediction}}},
+          {"topology", {{"input", topology(vi)}, {"output", topology(vo)}}}};
+}
+
+std::string remesh_report_text(const nlohmann::ordered_json& j) {
+  const auto& hd = j["hausdorff_percent_of_diagonal"];
+  const auto& ti = j["topology"]["input"];
+  const auto& to = j["topology"]["output"];
+  return fmt::format(
+      "  {} levels over a base of {} faces: {} vertices, {} faces (rugosa info finds {} levels)\n"
+      "  Hausdorff distance: max {:.4f}% (input to output {:.4f}%, output to input {:.4f}%), RMS {:.4f}% "
+      "of the bounding-box diagonal\n"
+      "  flipped faces {}, degenerate faces {}\n"
+      "  new vertices: {} along the normal, {} at the closest point, {} kept at the prediction\n"
+      "  topology: genus {}, {} components, {} boundary loops (input: {}, {}, {})\n",
+      j["levels"].get<int>(), j["base"]["faces"].get<std::size_t>(), j["output"]["vertices"].get<std::size_t>(),
+      j["output"]["faces"].get<std::size_t>(), j["recovered_levels"].get<int>(), hd["max"].get<double>(),
+      hd["input_to_output_max"].get<double>(), hd["output_to_input_max"].get<double>(), hd["rms"].get<double>(),
+      j["flipped_faces"].get<std::size_t>(), j["degenerate_faces"].get<std::size_t>(),
+      j["new_vertices"]["along_normal"].get<std::size_t>(), j["new_vertices"]["closest_point"].get<std::size_t>(),
+      j["new_vertices"]["kept_prediction"].get<std::size_t>(), to["genus"].get<long>(),
+      to["components"].get<std::size_t>(), to["boundary_loops"].get<std::size_t>(), ti["genus"].get<long>(),
+      ti["components"].get<std::size_t>(), ti["boundary_loops"].get<std::size_t>());
+}
+
+}  // namespace rugosa::cli

@@ -1,0 +1,59 @@
+#pragma once
+/// \file remesh.hpp
+/// Semi-regular remeshing of any manifold triangle mesh, so that meshes without subdivision connectivity can be
+/// analysed and segmented, and the transfer of face labels between two meshes of the same surface.
+
+#include <rugosa/mesh.hpp>
+
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+namespace rugosa {
+
+/// Options of remesh().
+struct RemeshOptions {
+  int levels = 4;              ///< rounds of 1-to-4 subdivision over the base mesh (1..8)
+  std::size_t base_faces = 0;  ///< faces of the base mesh; 0: about the input's faces / 16 (at least 64)
+  /// Called with the fraction done, from 0 to 1 (for a progress bar); may be empty.
+  std::function<void(double)> progress;
+};
+
+/// How far a remeshed surface is from the input, by sampling both (vertices, face centroids and edge midpoints).
+struct RemeshQuality {
+  double diagonal = 0;        ///< of the input's bounding box
+  double max_percent = 0;     ///< two-sided Hausdorff distance, in % of the diagonal
+  double rms_percent = 0;     ///< root mean square of the sampled distances, in % of the diagonal
+  double input_to_output_max_percent = 0, output_to_input_max_percent = 0;
+  std::size_t flipped_faces = 0;     ///< faces whose normal opposes the input's at their nearest point
+  std::size_t degenerate_faces = 0;  ///< faces of zero area (relative to the mean face area: below 1e-12)
+};
+
+/// The result of remesh().
+struct RemeshResult {
+  TriangleMesh mesh;  ///< semi-regular: `levels` times 1-to-4 subdivided from `base`
+  TriangleMesh base;  ///< the base mesh (its vertices lie on the input surface)
+  RemeshQuality quality;
+  // Over all levels, how the new vertices were placed.
+  std::size_t along_normal = 0;     ///< moved onto the input along the normal (ray casting)
+  std::size_t closest_point = 0;    ///< moved to the closest input point (no ray hit close enough)
+  std::size_t kept_prediction = 0;  ///< left at their prediction, because moving them folded a face
+  std::size_t relaxed = 0;          ///< relaxations of vertices of faces that still folded (a vertex may count twice)
+};
+
+/// Remeshes a manifold triangle mesh into a semi-regular one: a base mesh by topology-preserving quadric edge
+/// collapse (CGAL's Garland-Heckbert), its vertices moved to the input surface; then, `levels` times, a 1-to-4
+/// split whose new vertices are predicted by Zorin's modified Butterfly and moved onto the input along the
+/// normal (falling back to the closest point), undone where it would fold a face. Genus, components and boundary
+/// loops are kept. \throw MeshError for a non-manifold or empty mesh; InvalidArgument for bad options.
+RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options = {});
+
+/// The quality of `output` as a remeshing of `input` (see RemeshQuality).
+RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& output);
+
+/// For every face of `to`, the label of the face of `from` nearest to its centroid.
+/// \pre from_labels has one entry per face of `from`, which has at least one face.
+std::vector<int> transfer_face_labels(const TriangleMesh& from, const std::vector<int>& from_labels,
+                                      const TriangleMesh& to);
+
+}  // namespace rugosa

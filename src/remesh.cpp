@@ -1,0 +1,324 @@
+// Semi-regular remeshing.
+//   Garland & Heckbert, "Surface simplification using quadric error metrics", SIGGRAPH 1997 (the base mesh, by
+//     CGAL's Surface_mesh_simplification, which keeps the topology through the link condition);
+//   Guskov, Vidimce, Sweldens & Schroeder, "Normal meshes", SIGGRAPH 2000 (new vertices found along the normal
+//     from a subdivision prediction, with the closest point as a fallback);
+//   Zorin, Schroeder & Sweldens, "Interpolating subdivision for meshes with arbitrary topology", SIGGRAPH 1996
+//     (the prediction, rugosa's Prediction::Zorin).
+// The quality measure samples both surfaces like CGAL's approximate_Hausdorff_distance and Metro.
+
+#include <rugosa/errors.hpp>
+#include <rugosa/lifting.hpp>
+#include <rugosa/remesh.hpp>
+#include <rugosa/topology.hpp>
+#include <rugosa/validation.hpp>
+
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Bounded_normal_change_filter.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_stop_predicate.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/GarlandHeckbert_plane_policies.h>
+#include <CGAL/Surface_mesh_simplification/edge_collapse.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <optional>
+
+namespace rugosa {
+namespace {
+
+using K = CGAL::Simple_cartesian<double>;
+using Point = K::Point_3;
+using Soup = std::vector<K::Triangle_3>;
+using Primitive = CGAL::AABB_triangle_primitive<K, Soup::const_iterator>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+
+Point to_point(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+Vec3 to_vec(const Point& p) { return {p.x(), p.y(), p.z()}; }
+
+// The input surface, for closest points and rays.
+class Surface {
+ public:
+  explicit Surface(const TriangleMesh& mesh) : mesh_(mesh) {
+    soup_.reserve(mesh.num_faces());
+    for (const Triangle& t : mesh.triangles)
+      soup_.emplace_back(to_point(mesh.positions[t[0]]), to_point(mesh.positions[t[1]]), to_point(mesh.positions[t[2]]));
+    tree_.insert(soup_.begin(), soup_.end());
+    tree_.build();
+    tree_.accelerate_distance_queries();
+  }
+
+  struct Hit {
+    Vec3 point;
+    Index face;
+  };
+  Hit closest(const Vec3& p) const {
+    const auto [q, it] = tree_.closest_point_and_primitive(to_point(p));
+    return {to_vec(q), static_cast<Index>(it - soup_.begin())};
+  }
+  double distance(const Vec3& p) const { return (closest(p).point - p).norm(); }
+
+  // The nearest crossing of the line p + t n, |t| <= reach, where the surface faces the same way as n.
+  std::optional<Vec3> along(const Vec3& p, const Vec3& n, double reach) const {
+    std::optional<Vec3> best;
+    double best_t = reach;
+    for (const double s : {1.0, -1.0}) {
+      const K::Ray_3 ray(to_point(p), K::Vector_3(s * n.x(), s * n.y(), s * n.z()));
+      const auto hit = tree_.first_intersection(ray);
+      if (!hit) continue;
+      const Point* q = boost::get<Point>(&hit->first);
+      if (!q) continue;
+      const Vec3 x = to_vec(*q);
+      const double t = (x - p).norm();
+      const Index f = static_cast<Index>(hit->second - soup_.begin());
+      if (t <= best_t && face_normal(mesh_, f).dot(n) > 0) {
+        best_t = t;
+        best = x;
+      }
+    }
+    return best;
+  }
+  const TriangleMesh& mesh() const { return mesh_; }
+
+ private:
+  const TriangleMesh& mesh_;
+  Soup soup_;
+  Tree tree_;
+};
+
+// Topology-preserving quadric edge collapse down to about `faces` faces.
+TriangleMesh decimate(const TriangleMesh& input, std::size_t faces) {
+  using SurfaceMesh = CGAL::Surface_mesh<Point>;
+  namespace SMS = CGAL::Surface_mesh_simplification;
+  SurfaceMesh sm;
+  std::vector<SurfaceMesh::Vertex_index> vid;
+  vid.reserve(input.num_vertices());
+  for (const Vec3& p : input.positions) vid.push_back(sm.add_vertex(to_point(p)));
+  for (const Triangle& t : input.triangles)
+    if (sm.add_face(vid[t[0]], vid[t[1]], vid[t[2]]) == SurfaceMesh::null_face())
+      throw MeshError("a face cannot join the surface (inconsistent orientation or non-manifold)");
+  if (faces < input.num_faces()) {
+    SMS::Count_stop_predicate<SurfaceMesh> stop(faces * 3 / 2);
+    SMS::GarlandHeckbert_plane_policies<SurfaceMesh, K> policies(sm);
+    SMS::edge_collapse(sm, stop,
+                       CGAL::parameters::get_cost(policies.get_cost())
+                           .get_placement(policies.get_placement())
+                           .filter(SMS::Bounded_normal_change_filter<>()));
+  }
+  sm.collect_garbage();
+  TriangleMesh out;
+  out.positions.reserve(sm.number_of_vertices());
+  for (const auto v : sm.vertices()) out.positions.push_back(to_vec(sm.point(v)));
+  for (const auto f : sm.faces()) {
+    Triangle t{};
+    int k = 0;
+    for (const auto v : CGAL::vertices_around_face(sm.halfedge(f), sm)) t[k++] = static_cast<Index>(v.idx());
+    out.triangles.push_back(t);
+  }
+  return out;
+}
+
+Vec3 raw_normal(const std::vector<Vec3>& x, const Triangle& t) {
+  return (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]);
+}
+
+// A face "folds" when its normal turns by more than 90 degrees from `reference` or its area vanishes.
+bool folds(const std::vector<Vec3>& x, const Triangle& t, const Vec3& reference, double min_area2) {
+  const Vec3 n = raw_normal(x, t);
+  return n.dot(reference) <= 0 || n.squaredNorm() <= min_area2;
+}
+
+double mean_edge_length(const TriangleMesh& m) {
+  double sum = 0;
+  for (const Triangle& t : m.triangles)
+    for (int k = 0; k < 3; ++k) sum += (m.positions[t[k]] - m.positions[t[(k + 1) % 3]]).norm();
+  return m.triangles.empty() ? 0.0 : sum / (3.0 * m.triangles.size());
+}
+
+}  // namespace
+
+RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
+  if (options.levels < 1 || options.levels > 8)
+    throw InvalidArgument(fmt::format("remeshing levels must be 1 to 8, not {}", options.levels));
+  if (input.num_faces() == 0) throw MeshError("no faces to remesh");
+  require_manifold(input, "the mesh to remesh");
+  auto progress = [&](double f) {
+    if (options.progress) options.progress(std::clamp(f, 0.0, 1.0));
+  };
+  const std::size_t base_faces =
+      options.base_faces > 0 ? options.base_faces : std::max<std::size_t>(64, input.num_faces() / 16);
+
+  RemeshResult r;
+  progress(0);
+  const Surface surface(input);
+  r.base = decimate(input, base_faces);
+  progress(0.3);
+
+  // Base vertices onto the input, unless that folds one of their faces.
+  {
+    std::vector<Vec3>& x = r.base.positions;
+    const std::vector<Vec3> before = x;
+    std::vector<Vec3> reference(r.base.num_faces());
+    for (Index f = 0; f < r.base.num_faces(); ++f) reference[f] = raw_normal(before, r.base.triangles[f]);
+    for (Vec3& p : x) p = surface.closest(p).point;
+    for (int pass = 0; pass < 4; ++pass) {
+      bool changed = false;
+      for (Index f = 0; f < r.base.num_faces(); ++f)
+        if (folds(x, r.base.triangles[f], reference[f], 0.0))
+          for (Index v : r.base.triangles[f])
+            if (x[v] != before[v]) x[v] = before[v], changed = true;
+      if (!changed) break;
+    }
+  }
+
+  TriangleMesh current = r.base;
+  const LiftingOptions prediction{.predict = Prediction::Zorin};
+  for (int level = 0; level < options.levels; ++level) {
+    const SubdivisionHierarchy h = hierarchy_from_base(current.triangles, current.num_vertices(), 1);
+    const LiftingTransform transform(h, prediction);
+    WaveletDecomposition d;
+    d.base = current.positions;
+    d.coefficients = {std::vector<Vec3>(h.levels[0].edges.size(), Vec3::Zero())};
+    std::vector<Vec3> x = transform.synthesize(d);
+    const std::vector<Vec3> predicted = x;
+    const Index nv = current.num_vertices();
+    const auto& edges = h.levels[0].edges;
+    const auto& fine = h.levels[1].triangles;
+    const double reach = 0.5 * mean_edge_length(current);
+
+    // Each new vertex along the normal of its edge (the mean of its two faces' normals in M^level); where that
+    // folds a face (against its parent's normal), the closest point instead, and then the prediction.
+    const MeshTopology topo = build_topology(current.triangles, nv);
+    std::vector<Vec3> closest(edges.size());
+    std::vector<char> stage(edges.size(), 0);  // 0 along the normal, 1 closest point, 2 prediction
+    for (Index e = 0; e < edges.size(); ++e) {
+      Vec3 n = Vec3::Zero();
+      for (Index f : topo.edge_faces[e])
+        if (f != kInvalidIndex) n += raw_normal(current.positions, current.triangles[f]).normalized();
+      const Vec3 p = predicted[nv + e];
+      closest[e] = surface.closest(p).point;
+      const auto hit = n.squaredNorm() > 0 ? surface.along(p, n.normalized(), reach) : std::nullopt;
+      x[nv + e] = hit ? *hit : closest[e];
+      stage[e] = hit ? 0 : 1;
+    }
+    double mean_area2 = 0;
+    for (const Triangle& t : fine) mean_area2 += raw_normal(predicted, t).squaredNorm();
+    const double min_area2 = 1e-24 * mean_area2 / std::max<std::size_t>(1, fine.size());
+    // A face folds when it faces away from the input surface nearest to its first centroid.
+    std::vector<Vec3> normals(fine.size());
+    for (Index f = 0; f < fine.size(); ++f) {
+      const Triangle& t = fine[f];
+      normals[f] = face_normal(surface.mesh(), surface.closest((x[t[0]] + x[t[1]] + x[t[2]]) / 3.0).face);
+    }
+    auto reference = [&](Index f) { return normals[f]; };
+    for (int pass = 0; pass < 8; ++pass) {
+      bool changed = false;
+      for (Index f = 0; f < fine.size(); ++f) {
+        if (!folds(x, fine[f], reference(f), min_area2)) continue;
+        for (Index v : fine[f]) {
+          if (v < nv || stage[v - nv] == 2) continue;
+          const Index e = v - nv;
+          ++stage[e];
+          x[v] = stage[e] == 1 ? closest[e] : predicted[v];
+          changed = true;
+        }
+      }
+      if (!changed) break;
+    }
+    for (char st : stage) ++(st == 0 ? r.along_normal : st == 1 ? r.closest_point : r.kept_prediction);
+    // What still folds: its new vertices relaxed to the surface point nearest their neighbours' centroid.
+    const MeshTopology fine_topo = build_topology(fine, static_cast<Index>(x.size()));
+    for (int pass = 0; pass < 40; ++pass) {
+      std::vector<Index> bad;
+      for (Index f = 0; f < fine.size(); ++f)
+        if (folds(x, fine[f], reference(f), min_area2))
+          for (Index v : fine[f])
+            if (v >= nv) bad.push_back(v);
+      if (bad.empty()) break;
+      std::sort(bad.begin(), bad.end());
+      bad.erase(std::unique(bad.begin(), bad.end()), bad.end());
+      for (Index v : bad) {
+        Vec3 c = Vec3::Zero();
+        const auto star = fine_topo.edges_of(v);
+        if (std::any_of(star.begin(), star.end(), [&](Index e) { return fine_topo.is_boundary_edge(e); })) continue;
+        for (Index e : star) c += x[fine_topo.other_vertex(e, v)];
+        x[v] = surface.closest(c / static_cast<double>(star.size())).point;
+      }
+      r.relaxed += bad.size();
+    }
+    current.positions = std::move(x);
+    current.triangles = fine;
+    progress(0.3 + 0.6 * (level + 1) / options.levels);
+  }
+  r.mesh = std::move(current);
+  r.quality = remesh_quality(input, r.mesh);
+  progress(1);
+  return r;
+}
+
+RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& output) {
+  RemeshQuality q;
+  const auto [lo, hi] = bounding_box(input);
+  q.diagonal = (hi - lo).norm();
+  const Surface in(input), out(output);
+  double sum2 = 0;
+  std::size_t count = 0;
+  auto sample = [&](const TriangleMesh& from, const Surface& to, double& worst) {
+    auto add = [&](const Vec3& p) {
+      const double d = to.distance(p);
+      worst = std::max(worst, d);
+      sum2 += d * d;
+      ++count;
+    };
+    for (const Vec3& p : from.positions) add(p);
+    for (const Triangle& t : from.triangles) {
+      const Vec3 &a = from.positions[t[0]], &b = from.positions[t[1]], &c = from.positions[t[2]];
+      add((a + b + c) / 3.0);
+      add((a + b) / 2.0);
+    }
+  };
+  double to_out = 0, to_in = 0;
+  sample(input, out, to_out);
+  sample(output, in, to_in);
+  const double pc = q.diagonal > 0 ? 100.0 / q.diagonal : 0.0;
+  q.input_to_output_max_percent = to_out * pc;
+  q.output_to_input_max_percent = to_in * pc;
+  q.max_percent = std::max(to_out, to_in) * pc;
+  q.rms_percent = count ? std::sqrt(sum2 / static_cast<double>(count)) * pc : 0.0;
+
+  double mean_area = 0;
+  for (Index f = 0; f < output.num_faces(); ++f) mean_area += face_area(output, f);
+  mean_area /= std::max<Index>(1, output.num_faces());
+  for (Index f = 0; f < output.num_faces(); ++f) {
+    const Triangle& t = output.triangles[f];
+    const Vec3 n = raw_normal(output.positions, t);
+    if (n.norm() / 2 <= 1e-12 * mean_area) {
+      ++q.degenerate_faces;
+      continue;
+    }
+    const Vec3 c = (output.positions[t[0]] + output.positions[t[1]] + output.positions[t[2]]) / 3.0;
+    if (n.dot(face_normal(input, in.closest(c).face)) < 0) ++q.flipped_faces;
+  }
+  return q;
+}
+
+std::vector<int> transfer_face_labels(const TriangleMesh& from, const std::vector<int>& from_labels,
+                                      const TriangleMesh& to) {
+  if (from_labels.size() != from.num_faces())
+    throw InvalidArgument(fmt::format("{} labels for {} faces", from_labels.size(), from.num_faces()));
+  if (from.num_faces() == 0) throw InvalidArgument("no faces to take labels from");
+  const Surface surface(from);
+  std::vector<int> out(to.num_faces());
+  for (Index f = 0; f < to.num_faces(); ++f) {
+    const Triangle& t = to.triangles[f];
+    const Vec3 c = (to.positions[t[0]] + to.positions[t[1]] + to.positions[t[2]]) / 3.0;
+    out[f] = from_labels[surface.closest(c).face];
+  }
+  return out;
+}
+
+}  // namespace rugosa
