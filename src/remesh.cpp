@@ -214,11 +214,10 @@ RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
       const Triangle& t = fine[f];
       normals[f] = face_normal(surface.mesh(), surface.closest((x[t[0]] + x[t[1]] + x[t[2]]) / 3.0).face);
     }
-    auto reference = [&](Index f) { return normals[f]; };
     for (int pass = 0; pass < 8; ++pass) {
       bool changed = false;
       for (Index f = 0; f < fine.size(); ++f) {
-        if (!folds(x, fine[f], reference(f), min_area2)) continue;
+        if (!folds(x, fine[f], normals[f], min_area2)) continue;
         for (Index v : fine[f]) {
           if (v < nv || stage[v - nv] == 2) continue;
           const Index e = v - nv;
@@ -235,7 +234,7 @@ RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
     for (int pass = 0; pass < 40; ++pass) {
       std::vector<Index> bad;
       for (Index f = 0; f < fine.size(); ++f)
-        if (folds(x, fine[f], reference(f), min_area2))
+        if (folds(x, fine[f], normals[f], min_area2))
           for (Index v : fine[f])
             if (v >= nv) bad.push_back(v);
       if (bad.empty()) break;
