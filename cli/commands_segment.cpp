@@ -25,7 +25,7 @@ namespace rugosa::cli {
 namespace {
 
 struct SegmentSettings {
-  std::string mesh, dir, level = "all", predict = "midpoint", update = "none";
+  std::string mesh, dir, level = "all", predict = "midpoint", update = "none", merge_descriptor = "roughness";
   std::vector<std::string> features = {"log_norm", "angle_half"};
   std::vector<double> weights;
   int clusters = 2, regions = 10, color_level = -1;
@@ -78,6 +78,7 @@ void run_segment(const SegmentSettings& s) {
   o.merge.target_regions = s.regions;
   o.merge.threshold = s.threshold;
   o.merge.automatic_threshold = s.auto_threshold;
+  o.merge_descriptor = parse_merge_descriptor(s.merge_descriptor);
   if (s.level != "all") {
     try {
       o.levels = {std::stoi(s.level)};
@@ -111,7 +112,8 @@ void run_segment(const SegmentSettings& s) {
     summary["subdivision_levels"] = J;
     summary["parameters"] = {{"predict", s.predict}, {"update", s.update}, {"features", s.features},
                              {"weights", s.weights}, {"clusters", s.clusters}, {"regions", s.regions},
-                             {"threshold", s.threshold}, {"auto_threshold", s.auto_threshold}, {"seed", s.seed},
+                             {"threshold", s.threshold}, {"auto_threshold", s.auto_threshold},
+                             {"merge_descriptor", s.merge_descriptor}, {"seed", s.seed},
                              {"color_level", color_level}};
     summary["seconds"] = {{"read", seconds_read}, {"hierarchy", seg.seconds_hierarchy}, {"analysis", seg.seconds_analysis}};
     nlohmann::ordered_json levels = nlohmann::ordered_json::array();
@@ -247,6 +249,11 @@ void add_segment_command(CLI::App& app) {
   cmd->add_option("--update", s->update, "Update of the analysis")->check(CLI::IsMember({"none", "mean", "lsq"}))->default_val("none");
   cmd->add_option("--seed", s->seed, "Seed of k-means++ and of the colours")->default_val(1);
   cmd->add_option("--threshold", s->threshold, "Stop merging when the smallest D_ij exceeds this")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--merge-descriptor", s->merge_descriptor,
+                  "What region merging compares: roughness (the K-means features), curvature (kmin, kmax, as "
+                  "Lavoue 2005) or both")
+      ->check(CLI::IsMember({"roughness", "curvature", "both"}))
+      ->default_val("roughness");
   cmd->add_flag("--auto-threshold", s->auto_threshold, "Threshold from the D_ij distribution (median + 2 MAD)");
   cmd->add_option("--color-level", s->color_level, "Level whose segmentation colours input-segmented.ply (default J-2)");
   cmd->add_flag("--snapshots", s->snapshots,

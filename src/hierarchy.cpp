@@ -8,9 +8,16 @@
 //
 // One level down: guess a centre face (one of a face and its three neighbours is one), then crawl. The centre
 // faces of a subdivided mesh are found from one another: around an odd vertex (valence 6) the two centre faces
-// sit three faces apart. Every neighbour of a centre face is a corner face owned by it. The guess is accepted
-// when the centres cover the component exactly (4 faces each), the even (corner apex) and odd (centre) vertices
-// partition its vertices, every odd vertex has one parent edge, and the coarse mesh has one edge per odd vertex.
+// sit three faces apart. Every neighbour of a centre face is a corner face owned by it. A crawl is accepted when
+// no face is both a centre and a corner, no vertex is both even (a corner's apex) and odd (a centre's vertex),
+// every odd vertex is regular, and the coarse faces found across each odd vertex agree on their shared edge.
+//
+// Speed: on a shuffled file every adjacency lookup is a cache miss, so each face keeps its vertices, the twins of
+// its half-edges (built by two threads) and its role in one half cache line, and the crawl first reads the
+// surroundings of a batch of centre faces (independent loads that the processor overlaps) before it decides on
+// them one by one. The coarse levels get their twins from the crawl itself: no level's adjacency is built twice.
+
+#include "parallel.hpp"
 
 #include <rugosa/errors.hpp>
 #include <rugosa/hierarchy.hpp>
@@ -25,325 +32,458 @@
 namespace rugosa {
 namespace {
 
-// One level of coarsening, in input vertex ids: coarse face r = (A, B, C) with its children in the finer face
-// list (corner at A, at B, at C, centre) and its odd vertices on AB, BC, CA.
-struct CoarseLevel {
-  std::vector<Triangle> triangles;
-  std::vector<std::array<Index, 4>> children;
-  std::vector<std::array<Index, 3>> odd;
+// Half-edge h = 3 f + k of a level runs from tris[f][k] to tris[f][(k + 1) % 3]. twin[h] is the other half-edge
+// of its edge, with kFlipped set when both run the same way (their faces disagree on orientation), or kNoTwin on a
+// boundary edge.
+constexpr Index kNoTwin = kInvalidIndex;
+constexpr Index kFlipped = Index{1} << 31;
+constexpr Index kMaxFaces = (kFlipped - 1) / 3;  // half-edge ids stay below the flag bit
+
+Index next_half(Index h) { return h % 3 == 2 ? h - 2 : h + 1; }
+Index prev_half(Index h) { return h % 3 == 0 ? h + 2 : h - 1; }
+
+// A face of a level during recovery, in input vertex ids, with everything the crawl reads and writes of it in
+// one half cache line: on a shuffled mesh each face costs one miss, not three.
+struct alignas(32) Face {
+  Triangle tri;
+  std::array<Index, 3> twin;
+  Index role;  // kUnvisited, kCorner, or (a centre face) its coarse face
+};
+using LevelView = std::span<Face>;
+
+// Facts about the vertices that hold at every level: an even vertex keeps its number of faces and its boundary
+// status when its level is subdivided.
+struct VertexFacts {
+  std::vector<Index> faces;            // faces around each vertex
+  std::vector<std::uint8_t> boundary;  // 1 on a boundary edge
+  bool regular(Index v) const { return boundary[v] ? faces[v] == 3 : faces[v] == 6; }
+  Index valence(Index v) const { return faces[v] + boundary[v]; }
 };
 
-enum Role : std::uint8_t { kUnknown = 0, kCentre = 1, kCorner = 2 };
-enum VertexClass : std::uint8_t { kNone = 0, kEven = 1, kOdd = 2 };
+struct KeyedHalfEdge {
+  Index hi;    // larger endpoint; the bucket is the smaller one
+  Index half;  // half-edge id, | kFlipped when it runs from hi to the bucket's vertex
+};
 
-class Coarsener {
+constexpr Index kUnvisited = kInvalidIndex;
+constexpr Index kCorner = kInvalidIndex - 1;
+
+// The input's faces with the twins of their half-edges, and its vertex facts: half-edges are bucketed on their
+// smaller endpoint (a counting sort), each half of the vertex range by its own thread. \throw MeshError on an edge
+// with more than two faces.
+std::vector<Face> input_faces(std::span<const Triangle> tris, Index nv, VertexFacts& facts) {
+  const Index nf = static_cast<Index>(tris.size());
+  std::vector<Face> faces(nf);
+  const bool parallel = nf >= (Index{1} << 16);
+  detail::run_two_parts(parallel, [&](int part) {
+    for (Index f = part == 0 ? 0 : nf / 2, end = part == 0 ? nf / 2 : nf; f < end; ++f)
+      faces[f] = {tris[f], {kNoTwin, kNoTwin, kNoTwin}, kUnvisited};
+  });
+  auto twin = [&](Index h) -> Index& { return faces[h / 3].twin[h % 3]; };
+  facts.faces.assign(nv, 0);
+  facts.boundary.assign(nv, 0);
+  const Index split = parallel ? nv / 2 : nv;
+  std::array<std::array<Index, 2>, 2> bad{{{kInvalidIndex, kInvalidIndex}, {kInvalidIndex, kInvalidIndex}}};
+  detail::run_two_parts(parallel, [&](int part) {
+    const Index lo = part == 0 ? 0 : split, n = (part == 0 ? split : nv) - lo;
+    if (n == 0) return;
+    // Half-edges of the other part go to a dummy slot n instead of a branch: which part a half-edge belongs to is
+    // a coin toss that the branch predictor would lose half the time.
+    std::vector<Index> faces_at(std::size_t{n} + 1, 0), offsets(std::size_t{n} + 2, 0);
+    for (const Triangle& t : tris)
+      for (int k = 0; k < 3; ++k) {
+        const Index v = t[k] - lo, m = std::min(t[k], t[(k + 1) % 3]) - lo;  // unsigned: below lo wraps above n
+        ++faces_at[v < n ? v : n];
+        ++offsets[(m < n ? m : n) + 1];
+      }
+    std::copy(faces_at.begin(), faces_at.end() - 1, facts.faces.begin() + lo);
+    std::partial_sum(offsets.begin(), offsets.end() - 1, offsets.begin());
+    std::vector<KeyedHalfEdge> keys(std::size_t{offsets[n]} + 1);  // the last one takes the other part's writes
+    {
+      std::vector<Index> cursor(offsets.begin(), offsets.end() - 1);
+      for (Index f = 0; f < nf; ++f)
+        for (int k = 0; k < 3; ++k) {
+          const Index a = tris[f][k], b = tris[f][(k + 1) % 3];
+          const Index m = std::min(a, b) - lo;
+          const bool mine = m < n;
+          Index& at = cursor[mine ? m : n];
+          keys[at] = {std::max(a, b), (3 * f + static_cast<Index>(k)) | (a > b ? kFlipped : 0)};
+          at += mine;
+        }
+    }
+    for (Index v = 0; v < n; ++v) {
+      KeyedHalfEdge* first = keys.data() + offsets[v];
+      KeyedHalfEdge* last = keys.data() + offsets[v + 1];
+      for (KeyedHalfEdge* i = first + 1; i < last; ++i)  // buckets hold about 3 entries: insertion sort
+        for (KeyedHalfEdge* j = i; j > first && j->hi < (j - 1)->hi; --j) std::swap(*j, *(j - 1));
+      for (KeyedHalfEdge* run = first; run != last;) {
+        KeyedHalfEdge* end = run + 1;
+        while (end != last && end->hi == run->hi) ++end;
+        if (end - run == 2) {
+          const Index same_way = (run[0].half ^ run[1].half) & kFlipped ? 0 : kFlipped;
+          twin(run[0].half & ~kFlipped) = (run[1].half & ~kFlipped) | same_way;
+          twin(run[1].half & ~kFlipped) = (run[0].half & ~kFlipped) | same_way;
+        } else if (end - run > 2 && bad[part][0] == kInvalidIndex) {
+          bad[part] = {lo + v, run->hi};
+        }
+        run = end;
+      }
+    }
+  });
+  for (const auto& edge : bad)
+    if (edge[0] != kInvalidIndex) throw MeshError(fmt::format("edge ({}, {}) has more than two faces", edge[0], edge[1]));
+  for (const Face& face : faces)
+    for (int k = 0; k < 3; ++k)
+      if (face.twin[k] == kNoTwin) facts.boundary[face.tri[k]] = facts.boundary[face.tri[(k + 1) % 3]] = 1;
+  return faces;
+}
+
+enum : std::uint8_t { kUnclassified = 0, kEven = 1, kOdd = 2 };
+
+// One level down, in input vertex ids: coarse face r = (A, B, C) with the twins of its half-edges, its children in
+// the finer level (corner at A, at B, at C, centre) and its odd vertices on AB, BC, CA.
+struct CoarseStep {
+  std::vector<Face> faces;
+  std::vector<std::array<Index, 4>> children;
+  std::vector<std::array<Index, 3>> odd;
+
+  void truncate(std::size_t n) {
+    faces.resize(n);
+    children.resize(n);
+    odd.resize(n);
+  }
+};
+
+// Walking around a vertex: `half` is a half-edge at the vertex, `leaves` whether it starts there, `flipped` whether
+// its face is oriented against the face the walk started in.
+struct Rotation {
+  Index half;
+  bool leaves;
+  bool flipped;
+};
+
+// Crosses rotation.half (whose twin is t) into the next face and takes that face's other half-edge at the vertex.
+bool cross(Rotation& r, Index t) {
+  if (t == kNoTwin) return false;
+  const bool flip = (t & kFlipped) != 0;
+  t &= ~kFlipped;
+  const bool t_leaves = flip ? r.leaves : !r.leaves;
+  r.half = t_leaves ? prev_half(t) : next_half(t);
+  r.leaves = !t_leaves;
+  r.flipped ^= flip;
+  return true;
+}
+
+// What the crawl reads around a centre face before it decides anything (only reads, so that a batch of them
+// overlaps its cache misses).
+struct Surroundings {
+  std::array<Index, 3> corner;         // the face across edge k, or kInvalidIndex
+  std::array<Index, 3> apex;           // its vertex off edge k
+  std::array<Index, 3> across;         // the face three faces around vertex k
+  std::array<std::uint8_t, 3> left_at; // the step (1 to 3) at which that walk left the mesh; 0: it did not
+  std::array<std::uint8_t, 3> slot;    // vertex k's corner in `across`
+  std::array<bool, 3> flipped;         // `across` is oriented against the centre face
+};
+
+constexpr std::size_t kBatch = 32;
+
+Index twin_of(const LevelView& L, Index h) { return L[h / 3].twin[h % 3]; }
+
+void survey(const LevelView& L, std::span<const Index> centres, Surroundings* out) {
+  std::array<std::array<Rotation, 3>, kBatch> rot;
+  for (std::size_t i = 0; i < centres.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const Index h = 3 * centres[i] + static_cast<Index>(k);
+      Surroundings& s = out[i];
+      rot[i][k] = {h, true, false};
+      s.left_at[k] = 0;
+      const Index t = L[centres[i]].twin[k];
+      if (!cross(rot[i][k], t)) {
+        s.corner[k] = kInvalidIndex;
+        s.left_at[k] = 1;
+        continue;
+      }
+      const Index g = (t & ~kFlipped) / 3;
+      s.corner[k] = g;
+      s.apex[k] = L[g].tri[prev_half(t & ~kFlipped) % 3];
+    }
+  for (std::uint8_t step = 2; step <= 3; ++step)
+    for (std::size_t i = 0; i < centres.size(); ++i)
+      for (int k = 0; k < 3; ++k)
+        if (out[i].left_at[k] == 0 && !cross(rot[i][k], twin_of(L, rot[i][k].half))) out[i].left_at[k] = step;
+  for (std::size_t i = 0; i < centres.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const Rotation& r = rot[i][k];
+      out[i].across[k] = r.half / 3;
+      out[i].slot[k] = static_cast<std::uint8_t>(r.leaves ? r.half % 3 : next_half(r.half) % 3);
+      out[i].flipped[k] = r.flipped;
+    }
+}
+
+class Crawler {
  public:
-  // `component` gives each face's connected component (count `components`).
-  Coarsener(const std::vector<Triangle>& tris, Index num_vertices, const MeshTopology& topology,
-            const std::vector<Index>& component, Index components)
-      : tris_(tris), nv_(num_vertices), topo_(topology), component_(component), components_(components) {}
+  // `vclass` is scratch space of #V entries, all kUnclassified.
+  Crawler(LevelView fine, const VertexFacts& facts, std::vector<std::uint8_t>& vclass)
+      : fine_(fine), facts_(facts), vclass_(vclass) {}
 
-  // Tries one level down on every component; false (with `reason`) if any component has none.
-  bool run(CoarseLevel& out, std::string& reason) {
-    const Index nf = static_cast<Index>(tris_.size());
+  // One level down on every component; false (with `reason`) if a component has none. `components` counts them.
+  bool run(CoarseStep& out, std::string& reason, Index& components) {
+    const Index nf = static_cast<Index>(fine_.size());
     if (nf == 0 || nf % 4 != 0) {
       reason = fmt::format("{} face{} is not a multiple of 4", nf, nf == 1 ? "" : "s");
       return false;
     }
-    boundary_.assign(nv_, false);
-    for (Index e = 0; e < topo_.num_edges(); ++e)
-      if (topo_.is_boundary_edge(e)) boundary_[topo_.edges[e][0]] = boundary_[topo_.edges[e][1]] = true;
-    role_.assign(nf, kUnknown);
-    owner_.assign(nf, kInvalidIndex);
-    vclass_.assign(nv_, kNone);
-    parent_.assign(nv_, {kInvalidIndex, kInvalidIndex});
-
-    std::vector<Index> offsets(components_ + 1, 0), faces(nf);
-    for (Index f = 0; f < nf; ++f) ++offsets[component_[f] + 1];
-    std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
-    {
-      std::vector<Index> cursor(offsets.begin(), offsets.end() - 1);
-      for (Index f = 0; f < nf; ++f) faces[cursor[component_[f]]++] = f;
-    }
-    for (Index c = 0; c < components_; ++c) {
-      const std::span<const Index> comp(faces.data() + offsets[c], offsets[c + 1] - offsets[c]);
-      if (!coarsen_component(comp, out)) {
-        reason = explain_failure(comp);
+    out.faces.reserve(nf / 4);
+    out.children.reserve(nf / 4);
+    out.odd.reserve(nf / 4);
+    components = 0;
+    for (Index f = 0; f < nf; ++f) {
+      if (fine_[f].role != kUnvisited) continue;  // a successful crawl covers its whole component
+      bool found = crawl(f, out);
+      for (int k = 0; k < 3 && !found; ++k)
+        if (fine_[f].twin[k] != kNoTwin) found = crawl((fine_[f].twin[k] & ~kFlipped) / 3, out);
+      if (!found) {
+        reason = explain_failure(f);
         return false;
       }
+      ++components;
     }
     return true;
   }
 
  private:
-  bool regular(Index v) const {
-    const Index n = topo_.valence(v);
-    return boundary_[v] ? n == 4 : n == 6;
-  }
-
-  int corner_of(Index f, Index v) const {
-    const Triangle& t = tris_[f];
-    return t[0] == v ? 0 : t[1] == v ? 1 : t[2] == v ? 2 : -1;
-  }
-
-  // The face `steps` faces further around vertex v from face f, or kInvalidIndex at a boundary.
-  Index walk(Index f, Index v, int steps) const {
-    Index e = topo_.face_edges[f][corner_of(f, v)];
-    for (int s = 0; s < steps; ++s) {
-      const auto& ef = topo_.edge_faces[e];
-      const Index g = ef[0] == f ? ef[1] : ef[0];
-      if (g == kInvalidIndex) return kInvalidIndex;
-      const int k = corner_of(g, v);
-      const Index a = topo_.face_edges[g][k], b = topo_.face_edges[g][(k + 2) % 3];
-      e = a == e ? b : a;
-      f = g;
+  bool crawl(Index seed, CoarseStep& out) {
+    first_ = static_cast<Index>(out.faces.size());
+    queue_.clear();
+    touched_faces_.clear();
+    touched_vertices_.clear();
+    fine_[seed].role = first_;
+    touched_faces_.push_back(seed);
+    queue_.push_back(seed);
+    std::array<Surroundings, kBatch> batch;
+    for (std::size_t qi = 0; qi < queue_.size();) {
+      const std::size_t n = std::min(kBatch, queue_.size() - qi);
+      survey(fine_, {queue_.data() + qi, n}, batch.data());
+      for (std::size_t i = 0; i < n; ++i)
+        if (!settle(queue_[qi + i], batch[i], out)) return undo(out);
+      qi += n;
     }
-    return f;
+    return twins_agree(out) || undo(out);
   }
 
-  Index apex(Index f, Index a, Index b) const {
-    for (Index v : tris_[f])
-      if (v != a && v != b) return v;
-    return kInvalidIndex;
-  }
-
-  bool coarsen_component(std::span<const Index> comp, CoarseLevel& out) {
-    if (comp.size() % 4 != 0) return false;
-    const Index f0 = comp[0];
-    std::array<Index, 4> seeds = {f0, topo_.neighbor_face(f0, 0), topo_.neighbor_face(f0, 1),
-                                  topo_.neighbor_face(f0, 2)};
-    const std::size_t mark = out.triangles.size();
-    for (Index seed : seeds) {
-      if (seed == kInvalidIndex) continue;
-      if (try_seed(seed, comp, out)) return true;
-      // Undo: roles of the component's faces, classes and parents of its vertices, its coarse faces.
-      for (Index f : comp) {
-        role_[f] = kUnknown;
-        owner_[f] = kInvalidIndex;
-        for (Index v : tris_[f]) {
-          vclass_[v] = kNone;
-          parent_[v] = {kInvalidIndex, kInvalidIndex};
-        }
-      }
-      out.triangles.resize(mark);
-      out.children.resize(mark);
-      out.odd.resize(mark);
-    }
-    return false;
-  }
-
-  bool try_seed(Index seed, std::span<const Index> comp, CoarseLevel& out) {
-    std::vector<Index>& queue = queue_;
-    queue.clear();
-    role_[seed] = kCentre;
-    queue.push_back(seed);
-    for (std::size_t qi = 0; qi < queue.size(); ++qi) {
-      const Index c = queue[qi];
-      for (int k = 0; k < 3; ++k) {
-        const Index v = tris_[c][k];
-        if (!regular(v)) return false;
-        const Index g = topo_.neighbor_face(c, k);
-        if (g == kInvalidIndex || role_[g] == kCentre) return false;  // a centre face has three corner faces
-        if (role_[g] == kCorner && owner_[g] != c) return false;
-        role_[g] = kCorner;
-        owner_[g] = c;
-        const Index h = walk(c, v, 3);  // the centre face on the other side of v's parent edge
-        if (h == kInvalidIndex) continue;
-        if (role_[h] == kCorner) return false;
-        if (role_[h] == kUnknown) {
-          role_[h] = kCentre;
-          queue.push_back(h);
-        }
-      }
-    }
-    if (queue.size() * 4 != comp.size()) return false;
-
-    std::size_t component_vertices = 0, classified = 0;
-    for (Index f : comp)
-      for (Index v : tris_[f])
-        if (vclass_[v] == kNone) {
-          vclass_[v] = 3;  // seen
-          ++component_vertices;
-        }
-    auto classify = [&](Index v, VertexClass c) {
-      if (vclass_[v] == c) return true;
-      if (vclass_[v] != 3) return false;  // both even and odd
-      vclass_[v] = c;
-      ++classified;
-      return true;
-    };
-    for (Index c : queue) {
-      const Index o0 = tris_[c][0], o1 = tris_[c][1], o2 = tris_[c][2];
-      const Index g0 = topo_.neighbor_face(c, 0), g1 = topo_.neighbor_face(c, 1), g2 = topo_.neighbor_face(c, 2);
-      const Index A = apex(g2, o2, o0), B = apex(g0, o0, o1), C = apex(g1, o1, o2);
-      if (A == B || B == C || C == A) return false;
-      if (!classify(o0, kOdd) || !classify(o1, kOdd) || !classify(o2, kOdd)) return false;
-      if (!classify(A, kEven) || !classify(B, kEven) || !classify(C, kEven)) return false;
-      const std::array<Index, 3> odd = {o0, o1, o2};
-      const std::array<Index, 3> ends = {A, B, C};
-      for (int k = 0; k < 3; ++k) {
-        const std::array<Index, 2> p = {std::min(ends[k], ends[(k + 1) % 3]), std::max(ends[k], ends[(k + 1) % 3])};
-        auto& have = parent_[odd[k]];
-        if (have[0] == kInvalidIndex)
-          have = p;
-        else if (have != p)
-          return false;
-      }
-      out.triangles.push_back({A, B, C});
-      out.children.push_back({g2, g0, g1, c});
-      out.odd.push_back(odd);
-    }
-    if (classified != component_vertices) return false;
-    // V_fine = V_coarse + E_coarse: one coarse edge per odd vertex (checked on the coarse topology by the caller).
+  bool classify(Index v, std::uint8_t c) {
+    std::uint8_t& have = vclass_[v];
+    if (have == c) return true;
+    if (have != kUnclassified) return false;  // both even and odd
+    have = c;
+    touched_vertices_.push_back(v);
     return true;
   }
 
-  std::string explain_failure(std::span<const Index> comp) const {
+  // Takes centre face c as the centre of coarse face fine_[c].role, its neighbours as its corners, and the faces
+  // across its vertices as centres too.
+  bool settle(Index c, const Surroundings& s, CoarseStep& out) {
+    assert(fine_[c].role == out.faces.size());
+    const Triangle& t = fine_[c].tri;
+    for (int k = 0; k < 3; ++k)
+      if (!facts_.regular(t[k])) return false;
+    for (int k = 0; k < 3; ++k) {
+      const Index g = s.corner[k];
+      if (g == kInvalidIndex || fine_[g].role != kUnvisited) return false;  // a centre face has three corner faces
+      fine_[g].role = kCorner;
+      touched_faces_.push_back(g);
+    }
+    const Index A = s.apex[2], B = s.apex[0], C = s.apex[1];
+    if (A == B || B == C || C == A) return false;
+    for (int k = 0; k < 3; ++k)
+      if (!classify(t[k], kOdd)) return false;
+    if (!classify(A, kEven) || !classify(B, kEven) || !classify(C, kEven)) return false;
+    std::array<Index, 3> twins;
+    for (int k = 0; k < 3; ++k) {
+      if (facts_.boundary[t[k]]) {  // three faces: corner, centre, corner; the walk leaves after the corner
+        if (s.left_at[k] != 2) return false;
+        twins[k] = kNoTwin;
+        continue;
+      }
+      if (s.left_at[k] != 0) return false;
+      Index& role = fine_[s.across[k]].role;
+      if (role == kCorner) return false;
+      if (role == kUnvisited) {
+        role = first_ + static_cast<Index>(queue_.size());
+        queue_.push_back(s.across[k]);
+        touched_faces_.push_back(s.across[k]);
+      }
+      twins[k] = (3 * role + s.slot[k]) | (s.flipped[k] ? kFlipped : 0);
+    }
+    // Coarse half-edge k runs from corner k to k + 1 and holds odd vertex t[k]: its twin is the coarse half-edge
+    // of the same odd vertex in the other coarse face.
+    out.faces.push_back({{A, B, C}, twins, kUnvisited});
+    out.children.push_back({s.corner[2], s.corner[0], s.corner[1], c});
+    out.odd.push_back(t);
+    return true;
+  }
+
+  // The coarse faces of this crawl pair up on their edges: twins of twins are themselves, on the same two vertices.
+  bool twins_agree(const CoarseStep& out) const {
+    const LevelView coarse(const_cast<Face*>(out.faces.data()), out.faces.size());
+    for (Index h = 3 * first_; h < 3 * out.faces.size(); ++h) {
+      const Index t = twin_of(coarse, h);
+      if (t == kNoTwin) continue;
+      const Index u = t & ~kFlipped;
+      if (u < 3 * first_ || u >= 3 * out.faces.size() || twin_of(coarse, u) != (h | (t & kFlipped))) return false;
+      const Triangle &p = out.faces[h / 3].tri, &q = out.faces[u / 3].tri;
+      const Index a = p[h % 3], b = p[next_half(h) % 3], c = q[u % 3], d = q[next_half(u) % 3];
+      if ((t & kFlipped) ? (a != c || b != d) : (a != d || b != c)) return false;
+    }
+    return true;
+  }
+
+  bool undo(CoarseStep& out) {
+    for (Index f : touched_faces_) fine_[f].role = kUnvisited;
+    for (Index v : touched_vertices_) vclass_[v] = kUnclassified;
+    out.truncate(first_);
+    return false;
+  }
+
+  std::string explain_failure(Index face) const {
+    std::vector<Index> comp = {face};  // the component of `face`, by a walk over twins (only on failure)
+    std::vector<bool> seen(fine_.size(), false);
+    seen[face] = true;
+    for (std::size_t i = 0; i < comp.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        const Index t = fine_[comp[i]].twin[k];
+        if (t == kNoTwin || seen[(t & ~kFlipped) / 3]) continue;
+        seen[(t & ~kFlipped) / 3] = true;
+        comp.push_back((t & ~kFlipped) / 3);
+      }
     if (comp.size() % 4 != 0) return fmt::format("a component has {} faces, not a multiple of 4", comp.size());
+    std::sort(comp.begin(), comp.end());
     for (Index f : comp)
       for (int k = 0; k < 3; ++k) {
-        const Index a = tris_[f][k], b = tris_[f][(k + 1) % 3];
-        if (a < b && !regular(a) && !regular(b))
+        const Index a = fine_[f].tri[k], b = fine_[f].tri[(k + 1) % 3];
+        if (a < b && !facts_.regular(a) && !facts_.regular(b))
           return fmt::format("vertices {} and {} are adjacent and both irregular (valences {} and {})", a, b,
-                             topo_.valence(a), topo_.valence(b));
+                             facts_.valence(a), facts_.valence(b));
       }
     return "its faces do not group into quadrisected triangles";
   }
 
-  const std::vector<Triangle>& tris_;
-  Index nv_;
-  const MeshTopology& topo_;
-  const std::vector<Index>& component_;
-  Index components_;
-  std::vector<bool> boundary_;
-  std::vector<std::uint8_t> role_;
-  std::vector<Index> owner_;
-  std::vector<std::uint8_t> vclass_;
-  std::vector<std::array<Index, 2>> parent_;
-  std::vector<Index> queue_;
+  LevelView fine_;
+  const VertexFacts& facts_;
+  std::vector<std::uint8_t>& vclass_;
+  std::vector<Index> queue_, touched_faces_, touched_vertices_;
+  Index first_ = 0;  // the first coarse face of the current crawl
 };
 
-// Checks the coarse mesh of a step: manifold edges, and exactly one coarse edge per odd vertex.
-bool coarse_is_valid(const CoarseLevel& level, const MeshTopology& coarse_topo, Index nv, std::string& reason) {
-  for (Index e = 0; e < coarse_topo.num_edges(); ++e)
-    if (coarse_topo.edge_face_count[e] > 2) {
-      reason = "the coarser mesh would have an edge with more than two faces";
-      return false;
-    }
-  std::vector<bool> seen(nv, false);
-  std::size_t odd_count = 0;
-  for (const auto& o : level.odd)
-    for (Index v : o)
-      if (!seen[v]) {
-        seen[v] = true;
-        ++odd_count;
-      }
-  if (odd_count != coarse_topo.num_edges()) {
-    reason = "the coarser mesh would not have one edge per removed vertex";
-    return false;
-  }
-  return true;
-}
-
-// Runs the coarsening steps on `tris` (input vertex ids, adjacency `topo`), fine to coarse; returns them, and
-// the reason it stopped. A coarse face belongs to the component of its children.
-std::vector<CoarseLevel> coarsen_all(std::vector<Triangle> tris, Index nv, MeshTopology topo,
-                                     std::vector<Index> component, Index components, int max_levels,
-                                     std::string& reason) {
-  std::vector<CoarseLevel> steps;
+// The coarsening steps of `finest`, fine to coarse, and why they stopped. `components` is the number of
+// components the first step found (0 if it failed).
+std::vector<CoarseStep> coarsen_all(LevelView finest, const VertexFacts& facts, Index nv, int max_levels,
+                                    std::string& reason, Index& components) {
+  std::vector<CoarseStep> steps;
+  std::vector<std::uint8_t> vclass(nv, kUnclassified);
   reason.clear();
+  components = 0;
+  LevelView level = finest;
   while (max_levels < 0 || static_cast<int>(steps.size()) < max_levels) {
-    CoarseLevel level;
+    CoarseStep step;
     std::string why;
-    if (!Coarsener(tris, nv, topo, component, components).run(level, why)) {
+    Index found = 0;
+    if (!Crawler(level, facts, vclass).run(step, why, found)) {
       reason = steps.empty() ? why : "the base mesh is not subdivided: " + why;
       break;
     }
-    MeshTopology coarse_topo = build_topology(level.triangles, nv);
-    if (!coarse_is_valid(level, coarse_topo, nv, why)) {
-      reason = steps.empty() ? why : "the base mesh is not subdivided: " + why;
-      break;
-    }
-    std::vector<Index> coarse_component(level.triangles.size());
-    for (std::size_t r = 0; r < coarse_component.size(); ++r) coarse_component[r] = component[level.children[r][3]];
-    component = std::move(coarse_component);
-    topo = std::move(coarse_topo);
-    tris = level.triangles;
-    steps.push_back(std::move(level));
+    if (steps.empty()) components = found;
+    std::fill(vclass.begin(), vclass.end(), kUnclassified);
+    steps.push_back(std::move(step));
+    level = steps.back().faces;  // moving a step keeps its buffers
   }
   return steps;
 }
 
-}  // namespace
+// The depth of a mesh given by its faces alone, in vertex ids below nv.
+int depth_of(std::span<const Triangle> tris, Index nv) {
+  VertexFacts facts;
+  std::vector<Face> faces = input_faces(tris, nv, facts);
+  std::string reason;
+  Index components = 0;
+  return static_cast<int>(coarsen_all(faces, facts, nv, -1, reason, components).size());
+}
 
-SubdivisionHierarchy recover_hierarchy(const TriangleMesh& mesh, const HierarchyOptions& options) {
+// Each component's own depth, in the order of their first faces.
+std::vector<int> component_depths(const TriangleMesh& mesh) {
+  const FaceComponents comps = face_components(build_topology(mesh));
+  std::vector<std::vector<Triangle>> parts(comps.count);
+  for (Index f = 0; f < mesh.num_faces(); ++f) parts[comps.component_of_face[f]].push_back(mesh.triangles[f]);
+  std::vector<int> depths;
+  std::vector<Index> local(mesh.num_vertices(), kInvalidIndex);
+  for (auto& part : parts) {
+    Index used = 0;  // compact vertex ids, so that many small components cost their own size
+    for (Triangle& t : part)
+      for (Index& v : t) {
+        if (local[v] == kInvalidIndex) local[v] = used++;
+        v = local[v];
+      }
+    std::fill(local.begin(), local.end(), kInvalidIndex);
+    depths.push_back(depth_of(part, used));
+  }
+  return depths;
+}
+
+// The number of edges of a level: twin pairs and boundary half-edges.
+Index edge_count(std::span<const Face> faces) {
+  std::size_t boundary = 0;
+  for (const Face& f : faces) boundary += std::count(f.twin.begin(), f.twin.end(), kNoTwin);
+  return static_cast<Index>((3 * faces.size() + boundary) / 2);
+}
+
+// Why level j of a canonical hierarchy cannot be a coarse mesh, or empty. `odd` is the number of odd vertices
+// the step to level j + 1 removed, one per coarse edge.
+std::string coarse_mesh_problem(const EdgeNumbering& edges, std::size_t odd) {
+  if (edges.max_faces_per_edge > 2) return "the coarser mesh would have an edge with more than two faces";
+  if (edges.edges.size() != odd) return "the coarser mesh would not have one edge per removed vertex";
+  return {};
+}
+
+// Fills h with the canonical levels of `steps` (fine to coarse) over `mesh`. Returns -1, or the level whose coarse
+// mesh is not valid (with the reason in `why`); then h is incomplete.
+int build_canonical(SubdivisionHierarchy& h, const TriangleMesh& mesh, const std::vector<CoarseStep>& steps,
+                    Index input_edges, std::string& why) {
   const Index nv = mesh.num_vertices();
   const Index nf = mesh.num_faces();
-  SubdivisionHierarchy h;
-  MeshTopology topo = build_topology(mesh);
-  for (Index e = 0; e < topo.num_edges(); ++e)
-    if (topo.edge_face_count[e] > 2)
-      throw MeshError(fmt::format("edge ({}, {}) has more than two faces", topo.edges[e][0], topo.edges[e][1]));
-  FaceComponents comps = face_components(topo);
-  const Index input_edges = topo.num_edges();
-
-  // Each component's own depth, when there are several (the whole mesh gets the smallest).
-  if (comps.count <= 1) {
-    h.component_levels.assign(comps.count, 0);
-  } else {
-    std::vector<std::vector<Triangle>> parts(comps.count);
-    for (Index f = 0; f < nf; ++f) parts[comps.component_of_face[f]].push_back(mesh.triangles[f]);
-    for (auto& part : parts) {
-      std::string ignored;
-      MeshTopology part_topo = build_topology(part, nv);
-      std::vector<Index> one(part.size(), 0);
-      h.component_levels.push_back(static_cast<int>(
-          coarsen_all(std::move(part), nv, std::move(part_topo), std::move(one), 1, -1, ignored).size()));
-    }
-  }
-  std::vector<CoarseLevel> steps = coarsen_all(mesh.triangles, nv, std::move(topo), std::move(comps.component_of_face),
-                                               comps.count, options.max_levels, h.stop_reason);
   const int J = static_cast<int>(steps.size());
-  if (comps.count == 1) h.component_levels[0] = J;
-
-  // Canonical numbering, from the base up. Level j's faces map to the coarse faces of steps[J - 1 - j].
+  h.levels.assign(J + 1, {});
   h.vertex_rank.assign(nv, kInvalidIndex);
+  h.vertex_order.clear();
   h.vertex_order.reserve(nv);
-  h.levels.resize(J + 1);
-  std::vector<Index> canon_to_step;  // canonical face of the current level -> face of its step list
-  if (J == 0) {
-    canon_to_step.resize(nf);
-    std::iota(canon_to_step.begin(), canon_to_step.end(), Index{0});
-  }
   // Base vertices in order of first use by the base faces; then isolated vertices at the end of level 0.
-  const std::vector<Triangle>& base = J > 0 ? steps[J - 1].triangles : mesh.triangles;
-  for (const Triangle& t : base)
-    for (Index v : t)
+  const Index base_faces = J > 0 ? static_cast<Index>(steps[J - 1].faces.size()) : nf;
+  auto base = [&](Index f) -> const Triangle& { return J > 0 ? steps[J - 1].faces[f].tri : mesh.triangles[f]; };
+  for (Index f = 0; f < base_faces; ++f)
+    for (Index v : base(f))
       if (h.vertex_rank[v] == kInvalidIndex) {
         h.vertex_rank[v] = static_cast<Index>(h.vertex_order.size());
         h.vertex_order.push_back(v);
       }
   auto ranked = [&](const Triangle& t) { return Triangle{h.vertex_rank[t[0]], h.vertex_rank[t[1]], h.vertex_rank[t[2]]}; };
-  h.levels[0].triangles.reserve(base.size());
-  for (const Triangle& t : base) h.levels[0].triangles.push_back(ranked(t));
-  if (J > 0) {
-    canon_to_step.resize(base.size());
-    std::iota(canon_to_step.begin(), canon_to_step.end(), Index{0});
-  }
+  h.levels[0].triangles.reserve(base_faces);
+  for (Index f = 0; f < base_faces; ++f) h.levels[0].triangles.push_back(ranked(base(f)));
+  std::vector<Index> canon_to_step(base_faces);  // canonical face of the current level -> face of its step
+  std::iota(canon_to_step.begin(), canon_to_step.end(), Index{0});
 
   for (int j = 0; j < J; ++j) {
     HierarchyLevel& level = h.levels[j];
     level.num_vertices = static_cast<Index>(h.vertex_order.size());
-    const MeshTopology level_topo = build_topology(level.triangles, level.num_vertices);
-    level.edges = level_topo.edges;
-    level.num_edges = level_topo.num_edges();
-    const CoarseLevel& step = steps[J - 1 - j];
-    h.vertex_order.resize(std::size_t{level.num_vertices} + level_topo.num_edges(), kInvalidIndex);
+    const CoarseStep& step = steps[J - 1 - j];
+    EdgeNumbering numbering = number_edges(level.triangles, level.num_vertices);
+    why = coarse_mesh_problem(numbering, edge_count(step.faces));
+    if (!why.empty()) return j;
+    level.num_edges = static_cast<Index>(numbering.edges.size());
+    h.vertex_order.resize(std::size_t{level.num_vertices} + level.num_edges, kInvalidIndex);
     std::vector<Index> next(std::size_t{4} * level.triangles.size());
     for (Index f = 0; f < level.triangles.size(); ++f) {
       const Index r = canon_to_step[f];
       const Triangle& canon = level.triangles[f];
-      const Triangle& rec = step.triangles[r];
+      const Triangle& rec = step.faces[r].tri;
       for (int k = 0; k < 3; ++k) {
         // The canonical corner k may be any corner of the recovered triangle (rotation or reflection).
         const Index a = h.vertex_order[canon[k]], b = h.vertex_order[canon[(k + 1) % 3]];
@@ -355,13 +495,15 @@ SubdivisionHierarchy recover_hierarchy(const TriangleMesh& mesh, const Hierarchy
         }
         assert(slot >= 0);
         const Index odd = step.odd[r][slot];
-        const Index id = level.num_vertices + level_topo.face_edges[f][k];
+        const Index id = level.num_vertices + numbering.face_edges[f][k];
         h.vertex_order[id] = odd;
         h.vertex_rank[odd] = id;
       }
       next[4 * f + 3] = step.children[r][3];
     }
-    h.levels[j + 1].triangles = subdivide_1to4(level.triangles, level.num_vertices, level_topo).triangles;
+    h.levels[j + 1].triangles =
+        subdivide_1to4(level.triangles, level.num_vertices, numbering.face_edges, level.num_edges).triangles;
+    level.edges = std::move(numbering.edges);
     canon_to_step = std::move(next);
   }
   // Vertices in no face go last, so that every input vertex has a rank.
@@ -376,14 +518,44 @@ SubdivisionHierarchy recover_hierarchy(const TriangleMesh& mesh, const Hierarchy
   finest.num_edges = J == 0 ? input_edges
                             : 2 * h.levels[J - 1].num_edges + 3 * static_cast<Index>(h.levels[J - 1].triangles.size());
   h.face_order = std::move(canon_to_step);
-
-  // The canonical finest level must be the input's faces (as vertex sets, in the same orientation).
+#ifndef NDEBUG
+  // The canonical finest level is the input's faces (as vertex sets, in the same orientation).
   for (Index f = 0; f < nf; ++f) {
     Triangle a = finest.triangles[f], b = ranked(mesh.triangles[h.face_order[f]]);
     while (a[0] != b[0]) std::rotate(a.begin(), a.begin() + 1, a.end());
-    if (a != b && !(a[0] == b[0] && a[1] == b[2] && a[2] == b[1]))
-      throw std::logic_error("recover_hierarchy: canonical faces do not match the input");
+    assert(a == b || (a[1] == b[2] && a[2] == b[1]));
   }
+#else
+  (void)nf;
+#endif
+  return -1;
+}
+
+}  // namespace
+
+SubdivisionHierarchy recover_hierarchy(const TriangleMesh& mesh, const HierarchyOptions& options) {
+  if (mesh.num_faces() > kMaxFaces)
+    throw MeshError(fmt::format("{} faces are more than hierarchy recovery handles ({})", mesh.num_faces(), kMaxFaces));
+  VertexFacts facts;
+  std::vector<Face> faces = input_faces(mesh.triangles, mesh.num_vertices(), facts);
+  const Index input_edges = edge_count(faces);
+  SubdivisionHierarchy h;
+  Index components = 0;
+  std::vector<CoarseStep> steps =
+      coarsen_all(faces, facts, mesh.num_vertices(), options.max_levels, h.stop_reason, components);
+  // Checked from the base up: a coarse mesh that is not valid ends the hierarchy just above it.
+  for (std::string why; true;) {
+    const int bad = build_canonical(h, mesh, steps, input_edges, why);
+    if (bad < 0) break;
+    steps.resize(steps.size() - 1 - bad);
+    h.stop_reason = steps.empty() ? why : "the base mesh is not subdivided: " + why;
+  }
+  // Each component's own depth, when there are several (the whole mesh gets the smallest).
+  if (components == 1)
+    h.component_levels = {h.depth()};
+  else if (mesh.num_faces() > 0)
+    h.component_levels = component_depths(mesh);
+  if (h.component_levels.size() == 1) h.component_levels[0] = h.depth();
   return h;
 }
 

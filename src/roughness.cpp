@@ -2,6 +2,8 @@
 // angle of the wavelet coefficients, per edge of M^j, averaged per vertex and normalised per level.
 // Exact forms where the paper is silent: ../shared/docs/algorithms.md section 5.
 
+#include "parallel.hpp"
+
 #include <rugosa/errors.hpp>
 #include <rugosa/roughness.hpp>
 
@@ -13,6 +15,7 @@
 namespace rugosa {
 
 namespace {
+constexpr std::size_t kMinParallel = 1 << 15;  // below this many items a thread costs more than it saves
 constexpr const char* kNames[] = {"norm", "log_norm", "angle_half", "angle_full", "kmin", "kmax",
                                   "curvature_deviation", "smoothing_difference"};
 }
@@ -46,24 +49,33 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
   m.angle_half.resize(n);
   m.angle_full.resize(n);
   std::vector<Vec3> face_normals(level.num_faces());  // each face serves three edges
-  for (Index f = 0; f < level.num_faces(); ++f) face_normals[f] = face_normal(level, f);
-  for (Index e = 0; e < n; ++e) {
-    const Vec3& g = coefficients[e];
-    const double len = g.norm();
-    m.norm[e] = len / length_scale;
-    m.log_norm[e] = std::log1p(stretch * len / length_scale);
-    Vec3 normal = face_normals[topo.edge_faces[e][0]];
-    if (topo.edge_faces[e][1] != kInvalidIndex) normal += face_normals[topo.edge_faces[e][1]];
-    const double nn = normal.norm();
-    if (len <= 1e-12 * length_scale || nn == 0) {
-      m.angle_half[e] = m.angle_full[e] = 0.0;  // no direction to measure
-      continue;
+  detail::for_two_halves(face_normals.size(), kMinParallel, [&](std::size_t first, std::size_t last) {
+    for (std::size_t f = first; f < last; ++f) face_normals[f] = face_normal(level, static_cast<Index>(f));
+  });
+  detail::for_two_halves(n, kMinParallel, [&](std::size_t first, std::size_t last) {
+    constexpr std::size_t kAhead = 16;  // the face normals of an edge are far apart: fetch them early
+    for (std::size_t e = first; e < last; ++e) {
+      if (e + kAhead < last)
+        for (Index f : topo.edge_faces[e + kAhead])
+          if (f != kInvalidIndex) __builtin_prefetch(&face_normals[f]);
+      const Vec3& g = coefficients[e];
+      const double len = g.norm();
+      m.norm[e] = len / length_scale;
+      m.log_norm[e] = std::log1p(stretch * len / length_scale);
+      // The edge normal is the sum of the two unit face normals; its length does not change the angle.
+      Vec3 normal = face_normals[topo.edge_faces[e][0]];
+      if (topo.edge_faces[e][1] != kInvalidIndex) normal += face_normals[topo.edge_faces[e][1]];
+      if (len <= 1e-12 * length_scale || normal.squaredNorm() == 0) {
+        m.angle_half[e] = m.angle_full[e] = 0.0;  // no direction to measure
+        continue;
+      }
+      // atan2 rather than acos: acos loses half the digits near 0 and pi. The folded angle is pi minus the full
+      // one for inward details (atan2(y, -x) = pi - atan2(y, x) for y >= 0), so one atan2 serves both.
+      const double along = g.dot(normal), full = std::atan2(g.cross(normal).norm(), along);
+      m.angle_full[e] = full;
+      m.angle_half[e] = along >= 0 ? full : std::numbers::pi - full;
     }
-    // atan2 rather than acos: acos loses half the digits near 0 and pi.
-    const double along = g.dot(normal), across = g.cross(normal).norm();
-    m.angle_full[e] = std::atan2(across, along);
-    m.angle_half[e] = std::atan2(across, std::abs(along));
-  }
+  });
   return m;
 }
 
@@ -76,13 +88,15 @@ double mean_half_edge_length(const TriangleMesh& mesh) {
 
 std::vector<double> edge_to_vertex_mean(const MeshTopology& topo, std::span<const double> values) {
   std::vector<double> out(topo.num_vertices(), 0.0);
-  for (Index v = 0; v < topo.num_vertices(); ++v) {
-    const auto edges = topo.edges_of(v);
-    if (edges.empty()) continue;
-    double s = 0;
-    for (Index e : edges) s += values[e];
-    out[v] = s / static_cast<double>(edges.size());
-  }
+  detail::for_two_halves(out.size(), kMinParallel, [&](std::size_t first, std::size_t last) {
+    for (std::size_t v = first; v < last; ++v) {
+      const auto edges = topo.edges_of(static_cast<Index>(v));
+      if (edges.empty()) continue;
+      double s = 0;
+      for (Index e : edges) s += values[e];
+      out[v] = s / static_cast<double>(edges.size());
+    }
+  });
   return out;
 }
 

@@ -12,7 +12,35 @@ namespace {
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+// Per-vertex rows of the normalised measures `columns` (indices into r.normalized), each times its weight.
+Features feature_rows(const LevelRoughness& r, const std::vector<std::size_t>& columns, std::span<const double> weights) {
+  Features f;
+  const Index nv = r.normalized.empty() ? 0 : static_cast<Index>(r.normalized[0].size());
+  f.dimension = static_cast<int>(columns.size());
+  f.values.resize(std::size_t{nv} * columns.size());
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    const double w = weights.empty() ? 1.0 : weights[k];
+    for (Index v = 0; v < nv; ++v) f.values[std::size_t{v} * columns.size() + k] = w * r.normalized[columns[k]][v];
+  }
+  return f;
+}
 }  // namespace
+
+MergeDescriptor parse_merge_descriptor(const std::string& name) {
+  if (name == "roughness") return MergeDescriptor::Roughness;
+  if (name == "curvature") return MergeDescriptor::Curvature;
+  if (name == "both") return MergeDescriptor::Both;
+  throw InvalidArgument("unknown merge descriptor '" + name + "' (roughness, curvature, both)");
+}
+
+const char* merge_descriptor_name(MergeDescriptor d) {
+  switch (d) {
+    case MergeDescriptor::Curvature: return "curvature";
+    case MergeDescriptor::Both: return "both";
+    case MergeDescriptor::Roughness: break;
+  }
+  return "roughness";
+}
 
 Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
   if (options.features.empty()) throw InvalidArgument("segmentation needs at least one feature");
@@ -37,8 +65,25 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
   if (ropt.length_scale <= 0) ropt.length_scale = mean_half_edge_length(mesh);
 
   std::vector<Measure> measures = options.features;
-  for (Measure m : options.kept_measures)
-    if (std::find(measures.begin(), measures.end(), m) == measures.end()) measures.push_back(m);
+  auto column = [&](Measure m) {  // the place of m in `measures`, added if missing
+    const auto it = std::find(measures.begin(), measures.end(), m);
+    if (it != measures.end()) return static_cast<std::size_t>(it - measures.begin());
+    measures.push_back(m);
+    return measures.size() - 1;
+  };
+  for (Measure m : options.kept_measures) column(m);
+  std::vector<std::size_t> feature_columns, merge_columns;
+  for (Measure m : options.features) feature_columns.push_back(column(m));
+  std::vector<double> merge_weights;
+  if (options.merge_descriptor != MergeDescriptor::Curvature) {
+    merge_columns = feature_columns;
+    merge_weights = options.weights.empty() ? std::vector<double>(feature_columns.size(), 1.0) : options.weights;
+  }
+  if (options.merge_descriptor != MergeDescriptor::Roughness)
+    for (Measure m : {Measure::KMin, Measure::KMax}) {
+      merge_columns.push_back(column(m));
+      merge_weights.push_back(1.0);
+    }
 
   for (int j : levels) {
     LevelSegmentation L;
@@ -49,14 +94,8 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
     L.topology = std::move(r.topology);
     L.measures = measures;
     L.measure_values = std::move(r.vertex);
-    const Index nv = L.mesh.num_vertices();
-    const int dim = static_cast<int>(options.features.size());
-    L.features.dimension = dim;
-    L.features.values.resize(std::size_t{nv} * dim);
-    for (int k = 0; k < dim; ++k) {
-      const double w = options.weights.empty() ? 1.0 : options.weights[k];
-      for (Index v = 0; v < nv; ++v) L.features.values[std::size_t{v} * dim + k] = w * r.normalized[k][v];
-    }
+    L.features = feature_rows(r, feature_columns, options.weights);
+    if (options.merge_descriptor != MergeDescriptor::Roughness) L.merge_features = feature_rows(r, merge_columns, merge_weights);
     L.seconds_features = seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
     L.clustering = kmeans(L.features, options.kmeans);
@@ -66,7 +105,9 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
     L.grown = grow_regions(L.mesh, topo, L.clustering.label, L.features);
     L.seconds_growing = seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
-    L.merged = merge_regions(L.mesh, topo, L.grown, L.features, options.merge);
+    L.merged = merge_regions(L.mesh, topo, L.grown,
+                             options.merge_descriptor == MergeDescriptor::Roughness ? L.features : L.merge_features,
+                             options.merge);
     L.seconds_merging = seconds_since(t0);
     // Carry to the input: canonical face f of M^J descends from face f >> 2(J - j) of M^j.
     L.labels_on_input.resize(mesh.num_faces());

@@ -42,14 +42,11 @@ void build_csr(Index num_owners, ForEach for_each, std::vector<Index>& offsets, 
   for_each([&](Index owner, Index item) { items[cursor[owner]++] = item; });
 }
 
-}  // namespace
-
-MeshTopology build_topology(const TriangleMesh& mesh) { return build_topology(mesh.triangles, mesh.num_vertices()); }
-
-MeshTopology build_topology(std::span<const Triangle> triangles, Index nv) {
+// Numbers the edges of `triangles` in the order of their smaller endpoint, then the larger one, calling
+// new_edge(lo, hi) for each edge and half_edge(f, k) for the half-edges on it, right after their edge.
+template <typename NewEdge, typename HalfEdge>
+void bucket_edges(std::span<const Triangle> triangles, Index nv, NewEdge new_edge, HalfEdge half_edge) {
   const Index nf = static_cast<Index>(triangles.size());
-  MeshTopology topo;
-
   std::vector<Index> offsets(std::size_t{nv} + 1, 0);
   for (const Triangle& t : triangles)
     for (int k = 0; k < 3; ++k) {
@@ -66,32 +63,63 @@ MeshTopology build_topology(std::span<const Triangle> triangles, Index nv) {
         keys[cursor[std::min(a, b)]++] = {std::max(a, b), 3 * f + static_cast<Index>(k)};
       }
   }
-
-  topo.face_edges.resize(nf);
-  topo.edges.reserve(std::size_t{3} * nf / 2 + 1);
-  topo.edge_faces.reserve(topo.edges.capacity());
-  topo.edge_face_count.reserve(topo.edges.capacity());
   for (Index v = 0; v < nv; ++v) {
     HalfEdgeKey* first = keys.data() + offsets[v];
     HalfEdgeKey* last = keys.data() + offsets[v + 1];
     sort_bucket(first, last);
     for (HalfEdgeKey* it = first; it != last; ++it) {
-      if (it == first || it->hi != (it - 1)->hi) {
-        topo.edges.push_back({v, it->hi});
-        topo.edge_faces.push_back({kInvalidIndex, kInvalidIndex});
-        topo.edge_face_count.push_back(0);
-      }
-      const Index e = static_cast<Index>(topo.edges.size() - 1);
-      const Index f = it->corner / 3;
-      topo.face_edges[f][it->corner % 3] = e;
-      Index& count = topo.edge_face_count[e];
-      if (count < 2)
-        topo.edge_faces[e][count] = f;
-      else
-        topo.extra_edge_faces.push_back({e, f});
-      ++count;
+      if (it == first || it->hi != (it - 1)->hi) new_edge(v, it->hi);
+      half_edge(it->corner / 3, static_cast<int>(it->corner % 3));
     }
   }
+}
+
+}  // namespace
+
+MeshTopology build_topology(const TriangleMesh& mesh) { return build_topology(mesh.triangles, mesh.num_vertices()); }
+
+EdgeNumbering number_edges(std::span<const Triangle> triangles, Index nv) {
+  EdgeNumbering out;
+  out.face_edges.resize(triangles.size());
+  out.edges.reserve(std::size_t{3} * triangles.size() / 2 + 1);
+  Index count = 0;
+  bucket_edges(
+      triangles, nv,
+      [&](Index lo, Index hi) {
+        out.edges.push_back({lo, hi});
+        count = 0;
+      },
+      [&](Index f, int k) {
+        out.face_edges[f][k] = static_cast<Index>(out.edges.size() - 1);
+        out.max_faces_per_edge = std::max(out.max_faces_per_edge, ++count);
+      });
+  return out;
+}
+
+MeshTopology build_topology(std::span<const Triangle> triangles, Index nv) {
+  const Index nf = static_cast<Index>(triangles.size());
+  MeshTopology topo;
+  topo.face_edges.resize(nf);
+  topo.edges.reserve(std::size_t{3} * nf / 2 + 1);
+  topo.edge_faces.reserve(topo.edges.capacity());
+  topo.edge_face_count.reserve(topo.edges.capacity());
+  bucket_edges(
+      triangles, nv,
+      [&](Index lo, Index hi) {
+        topo.edges.push_back({lo, hi});
+        topo.edge_faces.push_back({kInvalidIndex, kInvalidIndex});
+        topo.edge_face_count.push_back(0);
+      },
+      [&](Index f, int k) {
+        const Index e = static_cast<Index>(topo.edges.size() - 1);
+        topo.face_edges[f][k] = e;
+        Index& count = topo.edge_face_count[e];
+        if (count < 2)
+          topo.edge_faces[e][count] = f;
+        else
+          topo.extra_edge_faces.push_back({e, f});
+        ++count;
+      });
 
   build_csr(
       nv,

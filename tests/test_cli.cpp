@@ -306,6 +306,7 @@ TEST_F(Cli, SegmentWritesEveryLevelAndTheInputColoured) {
   EXPECT_EQ(summary["subdivision_levels"], 4);
   EXPECT_EQ(summary["parameters"]["regions"], 3);
   EXPECT_EQ(summary["parameters"]["color_level"], 2);  // J - 2, the paper's choice
+  EXPECT_EQ(summary["parameters"]["merge_descriptor"], "roughness");
   ASSERT_EQ(summary["levels"].size(), 4u);
   const auto input = rugosa::read_mesh(mesh).mesh;
   for (int j = 0; j < 4; ++j) {
@@ -331,6 +332,25 @@ TEST_F(Cli, SegmentWritesEveryLevelAndTheInputColoured) {
   EXPECT_NE(bad.err.find("0 subdivision levels"), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("remesh"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ / "t"));
+}
+
+TEST_F(Cli, SegmentMergesOnTheChosenDescriptor) {
+  const fs::path mesh = dir_ / "torus.ply";
+  ASSERT_EQ(run("example torus --levels 3 -o \"" + mesh.string() + "\"").code, 0);
+  const fs::path out = dir_ / "seg";
+  const CliResult r = run("segment \"" + mesh.string() + "\" -o \"" + out.string() +
+                          "\" --level 2 --merge-descriptor curvature --regions 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(summary["parameters"]["merge_descriptor"], "curvature");
+  ASSERT_EQ(summary["levels"].size(), 1u);
+  EXPECT_EQ(summary["levels"][0]["regions"], 2);
+  // The curvatures merging compared are kept with the other measures.
+  const auto file = rugosa::read_mesh(out / "level2" / "mesh.ply", {.attributes = true});
+  std::vector<std::string> names;
+  for (const auto& a : file.attributes.vertex_scalars) names.push_back(a.name);
+  EXPECT_NE(std::find(names.begin(), names.end(), "kmin"), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "kmax"), names.end());
 }
 
 TEST_F(Cli, SegmentKeepsMeasuresAndClassesAndTheReportCarriesThem) {
@@ -434,6 +454,7 @@ TEST_F(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(run("frobnicate").code, 2);
   EXPECT_EQ(run("example cube -o x.ply").code, 2);
   EXPECT_EQ(run("example sphere --levels 11 -o x.ply").code, 2);
+  EXPECT_EQ(run("segment x.ply -o y --merge-descriptor area").code, 2);
   const CliResult r = run("info \"" + (dir_ / "missing.off").string() + "\"");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "rugosa: error: " + (dir_ / "missing.off").string() + ": cannot open: No such file or directory\n");

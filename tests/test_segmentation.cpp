@@ -260,3 +260,45 @@ TEST(Compare, IdenticalUpToLabelsAndCrossingCuts) {
   EXPECT_NEAR(back.cut_discrepancy, cross.cut_discrepancy, 1e-12);
   EXPECT_NEAR(back.missing_rate, cross.false_alarm_rate, 1e-12);
 }
+
+TEST(Segment, MergeDescriptorChoosesWhatMergingCompares) {
+  const Example ex = make_example(ExampleShape::Torus, {.levels = 4, .seed = 3});
+  // K = 4 grows enough regions (up to about a hundred) for the descriptor to matter.
+  const KMeansOptions km = {.clusters = 4};
+  const MergeOptions merge = {.target_regions = 3};
+  const Segmentation rough = segment(ex.mesh, {.kmeans = km, .merge = merge});
+  const Segmentation curv =
+      segment(ex.mesh, {.kmeans = km, .merge = merge, .merge_descriptor = MergeDescriptor::Curvature});
+  const Segmentation both = segment(ex.mesh, {.kmeans = km, .merge = merge, .merge_descriptor = MergeDescriptor::Both});
+  ASSERT_EQ(rough.levels.size(), curv.levels.size());
+  bool some_level_differs = false;
+  for (std::size_t l = 0; l < rough.levels.size(); ++l) {
+    const LevelSegmentation &R = rough.levels[l], &C = curv.levels[l], &B = both.levels[l];
+    EXPECT_EQ(R.merge_features.dimension, 0);  // roughness merging compares the K-means features themselves
+    ASSERT_EQ(C.merge_features.dimension, 2);
+    ASSERT_EQ(B.merge_features.dimension, R.features.dimension + 2);
+    // Curvature columns: kmin and kmax normalised to [0, 1] on the level, as every measure.
+    for (int c = 0; c < 2; ++c) {
+      const Measure m = c == 0 ? Measure::KMin : Measure::KMax;
+      const auto at = std::find(C.measures.begin(), C.measures.end(), m);
+      ASSERT_NE(at, C.measures.end());
+      const std::vector<double> expected = normalize_min_max(C.measure_values[at - C.measures.begin()]);
+      for (Index v = 0; v < C.mesh.num_vertices(); ++v) {
+        EXPECT_DOUBLE_EQ(C.merge_features.row(v)[c], expected[v]);
+        EXPECT_DOUBLE_EQ(B.merge_features.row(v)[R.features.dimension + c], expected[v]);
+      }
+    }
+    for (Index v = 0; v < R.mesh.num_vertices(); ++v)
+      for (int k = 0; k < R.features.dimension; ++k) EXPECT_DOUBLE_EQ(B.merge_features.row(v)[k], R.features.row(v)[k]);
+    // The descriptor only changes merging: classification and growing are the same.
+    EXPECT_EQ(R.grown.face_region, C.grown.face_region);
+    EXPECT_EQ(C.merged.regions.count, std::min(3, C.grown.count));
+    for (int label : C.labels_on_input) EXPECT_GE(label, 0);
+    EXPECT_TRUE(regions_connected(C.mesh, C.merged.regions));
+    some_level_differs |= rand_index(R.labels_on_input, C.labels_on_input) < 1.0;
+  }
+  EXPECT_TRUE(some_level_differs) << "curvature merging gave the roughness partition on every level";
+  EXPECT_EQ(parse_merge_descriptor("both"), MergeDescriptor::Both);
+  EXPECT_STREQ(merge_descriptor_name(MergeDescriptor::Curvature), "curvature");
+  EXPECT_THROW(parse_merge_descriptor("area"), InvalidArgument);
+}

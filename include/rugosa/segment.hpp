@@ -8,9 +8,22 @@
 #include <rugosa/roughness.hpp>
 #include <rugosa/segmentation.hpp>
 
+#include <string>
 #include <vector>
 
 namespace rugosa {
+
+/// What region merging compares between two regions (the descriptor term of D_ij).
+enum class MergeDescriptor {
+  Roughness,  ///< the K-means roughness features (the paper's announced improvement; default)
+  Curvature,  ///< Lavoue et al. 2005: the principal curvatures kmin and kmax, normalised per level
+  Both,       ///< the roughness features and the two curvatures side by side
+};
+
+/// "roughness", "curvature" or "both". \throw InvalidArgument for another name.
+MergeDescriptor parse_merge_descriptor(const std::string& name);
+/// The name parse_merge_descriptor() reads.
+const char* merge_descriptor_name(MergeDescriptor d);
 
 /// Options of segment().
 struct SegmentOptions {
@@ -20,6 +33,7 @@ struct SegmentOptions {
   std::vector<double> weights;  ///< one per feature (default 1 each)
   KMeansOptions kmeans;
   MergeOptions merge;
+  MergeDescriptor merge_descriptor = MergeDescriptor::Roughness;
   RoughnessOptions roughness;
   std::vector<int> levels;  ///< analysis levels to segment (default: all, 0..J-1)
   /// Measures kept per level besides the features, for pictures and the report (LevelSegmentation::measures).
@@ -32,6 +46,7 @@ struct LevelSegmentation {
   TriangleMesh mesh;                 ///< M^j (level-ordered vertices, canonical faces)
   MeshTopology topology;             ///< its adjacency
   Features features;                 ///< the weighted, normalised features of M^j's vertices
+  Features merge_features;           ///< what merging compared (SegmentOptions::merge_descriptor)
   std::vector<Measure> measures;     ///< the features, then the other kept measures
   std::vector<std::vector<double>> measure_values;  ///< [measure][v]: raw per-vertex values on M^j
   Clustering clustering;

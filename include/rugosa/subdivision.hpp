@@ -24,6 +24,10 @@ SubdivisionStep subdivide_1to4(const TriangleMesh& coarse, const MeshTopology& t
 /// The same for bare triangles over `num_vertices` vertices.
 SubdivisionStep subdivide_1to4(std::span<const Triangle> triangles, Index num_vertices, const MeshTopology& topology);
 
+/// The same from the edge numbering alone: face_edges[f][k] is the edge (t[k], t[k+1]) of face f, of num_edges.
+SubdivisionStep subdivide_1to4(std::span<const Triangle> triangles, Index num_vertices,
+                               std::span<const std::array<Index, 3>> face_edges, Index num_edges);
+
 /// Midpoint subdivision: M^{j+1} with odd vertices at their edge midpoints.
 TriangleMesh subdivide_midpoint(const TriangleMesh& coarse);
 

@@ -53,6 +53,15 @@ MeshTopology build_topology(const TriangleMesh& mesh);
 /// The same for bare triangles over `num_vertices` vertices (positions are not needed for adjacency).
 MeshTopology build_topology(std::span<const Triangle> triangles, Index num_vertices);
 
+/// The edge numbering of build_topology() alone, for when only edges are needed (about a third of its cost).
+struct EdgeNumbering {
+  std::vector<std::array<Index, 2>> edges;       ///< #E edges, edges[e][0] < edges[e][1], as build_topology() has them
+  std::vector<std::array<Index, 3>> face_edges;  ///< #F x 3: edge k of face f joins triangles[f][k], [(k+1)%3]
+  Index max_faces_per_edge = 0;                  ///< the most faces on one edge (> 2: the mesh is not manifold)
+};
+/// Numbers the edges of `triangles` as build_topology() does. Every index must be < num_vertices.
+EdgeNumbering number_edges(std::span<const Triangle> triangles, Index num_vertices);
+
 /// Boundary loops as closed vertex cycles, in the direction the faces traverse them.
 /// Only edges with exactly one face count; a loop through a non-manifold vertex is split where it is ambiguous.
 std::vector<std::vector<Index>> boundary_loops(const TriangleMesh& mesh, const MeshTopology& topology);
