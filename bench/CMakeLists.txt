@@ -38,3 +38,11 @@ if(CGAL_FOUND)
   target_link_libraries(bench_segment PRIVATE CGAL::CGAL)
   target_compile_definitions(bench_segment PRIVATE RUGOSA_HAVE_CGAL=1)
 endif()
+
+if(CGAL_FOUND)
+  add_executable(bench_remesh bench_remesh.cpp)
+  target_link_libraries(bench_remesh PRIVATE rugosa_bench_support CGAL::CGAL)
+  target_compile_definitions(bench_remesh PRIVATE RUGOSA_CGAL_DATA="${RUGOSA_CGAL_DATA_DIR}")
+  # CGAL's headers trip GCC 12's maybe-uninitialized analysis (as in src/remesh.cpp).
+  target_compile_options(bench_remesh PRIVATE -Wno-maybe-uninitialized)
+endif()

@@ -18,6 +18,7 @@ void add_remesh_command(CLI::App& app) {
     std::string input, output;
     int levels = 4;
     std::size_t base_faces = 0;
+    double max_hausdorff = 0.5;
     bool json = false;
   };
   auto s = std::make_shared<Settings>();
@@ -27,12 +28,17 @@ void add_remesh_command(CLI::App& app) {
   cmd->add_option("--levels", s->levels, "Rounds of 1-to-4 subdivision over the base mesh")
       ->default_val(4)
       ->check(CLI::Range(1, 8));
-  cmd->add_option("--base-faces", s->base_faces, "Faces of the base mesh (default: the input's faces / 16)");
+  cmd->add_option("--base-faces", s->base_faces,
+                  "Faces of the base mesh (default: the input's faces / 16, doubled while --max-hausdorff is not met)");
+  cmd->add_option("--max-hausdorff", s->max_hausdorff,
+                  "Target Hausdorff distance in % of the bounding-box diagonal for the automatic base (0: one try)")
+      ->default_val(0.5)
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--json", s->json, "Print the quality report as one JSON object");
   cmd->callback([s] {
     const MeshFile file = read_mesh(s->input);
     require_manifold(file.mesh, s->input);
-    const RemeshResult r = remesh_with_progress(file.mesh, s->input, {.levels = s->levels, .base_faces = s->base_faces});
+    const RemeshResult r = remesh_with_progress(file.mesh, s->input, {.levels = s->levels, .base_faces = s->base_faces, .max_hausdorff_percent = s->max_hausdorff});
     write_mesh(s->output, r.mesh);
     const nlohmann::ordered_json report = remesh_report(file.mesh, r, s->levels);
     if (s->json)

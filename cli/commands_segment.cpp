@@ -263,7 +263,8 @@ void add_segment_command(CLI::App& app) {
   cmd->add_flag("--remesh", s->remesh,
                 "Segment a semi-regular remeshing (see rugosa remesh) and carry the labels back to this mesh");
   cmd->add_option("--remesh-levels", s->remesh_levels, "Levels of the remeshing")->default_val(4)->check(CLI::Range(1, 8));
-  cmd->add_option("--base-faces", s->base_faces, "Faces of the remeshing's base mesh (default: input faces / 16)");
+  cmd->add_option("--base-faces", s->base_faces, "Faces of the remeshing's base mesh (default: input faces / 16, doubled until the Hausdorff distance is "
+                  "at most 0.5% of the diagonal)");
   cmd->add_option("--up", s->up, "Up axis of the report's viewer (+Y +Z +X -Y -Z -X)")->default_val("+Y")->transform(up_axis);
   cmd->add_option("--view", s->view, "Snapshot view: yaw,pitch in degrees")->delimiter(',')->expected(2);
   cmd->callback([s] { run_segment(*s); });

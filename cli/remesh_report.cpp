@@ -13,8 +13,13 @@ namespace rugosa::cli {
 RemeshResult remesh_with_progress(const TriangleMesh& input, const std::string& source, RemeshOptions options) {
   if (input.num_faces() >= 20000) {
     const bool tty = isatty(fileno(stderr)) != 0;
-    options.progress = [tty, last = -1](double f) mutable {
+    options.progress = [tty, last = -1, attempt = 1](double f) mutable {
       const int pc = static_cast<int>(f * 100);
+      if (pc < last) {  // a new attempt over a finer base mesh
+        std::fprintf(stderr, "%srugosa: the Hausdorff distance is above the target: again with a base twice as fine "
+                     "(attempt %d)\n", tty ? "\n" : "", ++attempt);
+        last = -1;
+      }
       if (pc == last || (!tty && pc / 25 == last / 25 && pc != 100)) return;
       last = pc;
       const int bar = pc * 30 / 100;
@@ -39,7 +44,7 @@ nlohmann::ordered_json remesh_report(const TriangleMesh& input, const RemeshResu
   const RemeshQuality& q = r.quality;
   return {{"levels", levels},
           {"recovered_levels", h.depth()},
-          {"base", {{"vertices", r.base.num_vertices()}, {"faces", r.base.num_faces()}}},
+          {"base", {{"vertices", r.base.num_vertices()}, {"faces", r.base.num_faces()}, {"attempts", r.attempts}}},
           {"output", {{"vertices", r.mesh.num_vertices()}, {"faces", r.mesh.num_faces()}}},
           {"hausdorff_percent_of_diagonal",
            {{"max", q.max_percent},

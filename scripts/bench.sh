@@ -4,6 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh --build-dir build-bench --bench --no-tests > /dev/null
+scripts/fetch-cgal-data.sh > /dev/null  # CGAL's demo meshes, for bench_remesh
 names=("$@")
 [ ${#names[@]} -eq 0 ] && names=($(cd build-bench/bench && ls bench_* | grep -v '\.'))
 for b in "${names[@]}"; do

@@ -7,6 +7,8 @@
 //     (the prediction, rugosa's Prediction::Zorin).
 // The quality measure samples both surfaces like CGAL's approximate_Hausdorff_distance and Metro.
 
+#include "parallel.hpp"
+
 #include <rugosa/errors.hpp>
 #include <rugosa/lifting.hpp>
 #include <rugosa/remesh.hpp>
@@ -31,6 +33,7 @@
 namespace rugosa {
 namespace {
 
+constexpr std::size_t kMinParallel = 1 << 14;  // surface queries: a thread pays for itself from here
 using K = CGAL::Simple_cartesian<double>;
 using Point = K::Point_3;
 using Soup = std::vector<K::Triangle_3>;
@@ -141,20 +144,16 @@ double mean_edge_length(const TriangleMesh& m) {
 
 }  // namespace
 
-RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
-  if (options.levels < 1 || options.levels > 8)
-    throw InvalidArgument(fmt::format("remeshing levels must be 1 to 8, not {}", options.levels));
-  if (input.num_faces() == 0) throw MeshError("no faces to remesh");
-  require_manifold(input, "the mesh to remesh");
+namespace {
+
+// One remeshing over a base mesh of about `base_faces` faces.
+RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std::size_t base_faces,
+                         const RemeshOptions& options) {
   auto progress = [&](double f) {
     if (options.progress) options.progress(std::clamp(f, 0.0, 1.0));
   };
-  const std::size_t base_faces =
-      options.base_faces > 0 ? options.base_faces : std::max<std::size_t>(64, input.num_faces() / 16);
-
   RemeshResult r;
   progress(0);
-  const Surface surface(input);
   r.base = decimate(input, base_faces);
   progress(0.3);
 
@@ -195,25 +194,29 @@ RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
     const MeshTopology topo = build_topology(current.triangles, nv);
     std::vector<Vec3> closest(edges.size());
     std::vector<char> stage(edges.size(), 0);  // 0 along the normal, 1 closest point, 2 prediction
-    for (Index e = 0; e < edges.size(); ++e) {
-      Vec3 n = Vec3::Zero();
-      for (Index f : topo.edge_faces[e])
-        if (f != kInvalidIndex) n += raw_normal(current.positions, current.triangles[f]).normalized();
-      const Vec3 p = predicted[nv + e];
-      closest[e] = surface.closest(p).point;
-      const auto hit = n.squaredNorm() > 0 ? surface.along(p, n.normalized(), reach) : std::nullopt;
-      x[nv + e] = hit ? *hit : closest[e];
-      stage[e] = hit ? 0 : 1;
-    }
+    detail::for_two_halves(edges.size(), kMinParallel, [&](std::size_t first, std::size_t last) {
+      for (std::size_t e = first; e < last; ++e) {
+        Vec3 n = Vec3::Zero();
+        for (Index f : topo.edge_faces[e])
+          if (f != kInvalidIndex) n += raw_normal(current.positions, current.triangles[f]).normalized();
+        const Vec3 p = predicted[nv + e];
+        closest[e] = surface.closest(p).point;
+        const auto hit = n.squaredNorm() > 0 ? surface.along(p, n.normalized(), reach) : std::nullopt;
+        x[nv + e] = hit ? *hit : closest[e];
+        stage[e] = hit ? 0 : 1;
+      }
+    });
     double mean_area2 = 0;
     for (const Triangle& t : fine) mean_area2 += raw_normal(predicted, t).squaredNorm();
     const double min_area2 = 1e-24 * mean_area2 / std::max<std::size_t>(1, fine.size());
     // A face folds when it faces away from the input surface nearest to its first centroid.
     std::vector<Vec3> normals(fine.size());
-    for (Index f = 0; f < fine.size(); ++f) {
-      const Triangle& t = fine[f];
-      normals[f] = face_normal(surface.mesh(), surface.closest((x[t[0]] + x[t[1]] + x[t[2]]) / 3.0).face);
-    }
+    detail::for_two_halves(fine.size(), kMinParallel, [&](std::size_t first, std::size_t last) {
+      for (std::size_t f = first; f < last; ++f) {
+        const Triangle& t = fine[f];
+        normals[f] = face_normal(surface.mesh(), surface.closest((x[t[0]] + x[t[1]] + x[t[2]]) / 3.0).face);
+      }
+    });
     for (int pass = 0; pass < 8; ++pass) {
       bool changed = false;
       for (Index f = 0; f < fine.size(); ++f) {
@@ -254,9 +257,36 @@ RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
     progress(0.3 + 0.6 * (level + 1) / options.levels);
   }
   r.mesh = std::move(current);
-  r.quality = remesh_quality(input, r.mesh);
+  if (options.measure_quality) r.quality = remesh_quality(input, r.mesh);
   progress(1);
   return r;
+}
+
+}  // namespace
+
+RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
+  if (options.levels < 1 || options.levels > 8)
+    throw InvalidArgument(fmt::format("remeshing levels must be 1 to 8, not {}", options.levels));
+  if (options.max_attempts < 1) throw InvalidArgument("remeshing needs at least one attempt");
+  if (input.num_faces() == 0) throw MeshError("no faces to remesh");
+  require_manifold(input, "the mesh to remesh");
+  const Surface surface(input);
+  if (options.base_faces > 0) return remesh_once(input, surface, options.base_faces, options);
+  // Automatic base: a base too coarse for thin parts (an elephant's tusks, a dragon's claws) leaves them out, or
+  // spans them with faces far from the surface. A finer base fixes both, but each doubling doubles the output, so
+  // it stops as soon as the target is met.
+  std::size_t base_faces = std::max<std::size_t>(64, input.num_faces() / 16);
+  const std::size_t largest = std::max<std::size_t>(base_faces, input.num_faces() / 2);
+  RemeshResult best = remesh_once(input, surface, base_faces, options);
+  for (int attempt = 2; attempt <= options.max_attempts && options.measure_quality; ++attempt) {
+    if (best.quality.max_percent <= options.max_hausdorff_percent || 2 * base_faces > largest) break;
+    base_faces *= 2;
+    RemeshResult next = remesh_once(input, surface, base_faces, options);
+    next.attempts = attempt;
+    if (next.quality.max_percent < best.quality.max_percent) best = std::move(next);
+    else best.attempts = attempt;
+  }
+  return best;
 }
 
 RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& output) {
@@ -266,19 +296,29 @@ RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& outp
   const Surface in(input), out(output);
   double sum2 = 0;
   std::size_t count = 0;
+  // Sample i < #V is vertex i; then two per face: its centroid and the midpoint of its first edge.
   auto sample = [&](const TriangleMesh& from, const Surface& to, double& worst) {
-    auto add = [&](const Vec3& p) {
-      const double d = to.distance(p);
-      worst = std::max(worst, d);
-      sum2 += d * d;
-      ++count;
-    };
-    for (const Vec3& p : from.positions) add(p);
-    for (const Triangle& t : from.triangles) {
-      const Vec3 &a = from.positions[t[0]], &b = from.positions[t[1]], &c = from.positions[t[2]];
-      add((a + b + c) / 3.0);
-      add((a + b) / 2.0);
-    }
+    const std::size_t nv = from.num_vertices(), n = nv + 2 * std::size_t{from.num_faces()};
+    std::array<double, 2> part_worst{0, 0}, part_sum2{0, 0};
+    detail::for_two_halves(n, kMinParallel, [&](std::size_t first, std::size_t last) {
+      const int part = first == 0 ? 0 : 1;
+      for (std::size_t i = first; i < last; ++i) {
+        Vec3 p;
+        if (i < nv) {
+          p = from.positions[i];
+        } else {
+          const Triangle& t = from.triangles[(i - nv) / 2];
+          const Vec3 &a = from.positions[t[0]], &b = from.positions[t[1]], &c = from.positions[t[2]];
+          p = (i - nv) % 2 == 0 ? Vec3((a + b + c) / 3.0) : Vec3((a + b) / 2.0);
+        }
+        const double d = to.distance(p);
+        part_worst[part] = std::max(part_worst[part], d);
+        part_sum2[part] += d * d;
+      }
+    });
+    worst = std::max({worst, part_worst[0], part_worst[1]});
+    sum2 += part_sum2[0] + part_sum2[1];
+    count += n;
   };
   double to_out = 0, to_in = 0;
   sample(input, out, to_out);
@@ -292,16 +332,22 @@ RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& outp
   double mean_area = 0;
   for (Index f = 0; f < output.num_faces(); ++f) mean_area += face_area(output, f);
   mean_area /= std::max<Index>(1, output.num_faces());
-  for (Index f = 0; f < output.num_faces(); ++f) {
-    const Triangle& t = output.triangles[f];
-    const Vec3 n = raw_normal(output.positions, t);
-    if (n.norm() / 2 <= 1e-12 * mean_area) {
-      ++q.degenerate_faces;
-      continue;
+  std::array<std::size_t, 2> degenerate{0, 0}, flipped{0, 0};
+  detail::for_two_halves(output.num_faces(), kMinParallel, [&](std::size_t first, std::size_t last) {
+    const int part = first == 0 ? 0 : 1;
+    for (std::size_t f = first; f < last; ++f) {
+      const Triangle& t = output.triangles[f];
+      const Vec3 n = raw_normal(output.positions, t);
+      if (n.norm() / 2 <= 1e-12 * mean_area) {
+        ++degenerate[part];
+        continue;
+      }
+      const Vec3 c = (output.positions[t[0]] + output.positions[t[1]] + output.positions[t[2]]) / 3.0;
+      if (n.dot(face_normal(input, in.closest(c).face)) < 0) ++flipped[part];
     }
-    const Vec3 c = (output.positions[t[0]] + output.positions[t[1]] + output.positions[t[2]]) / 3.0;
-    if (n.dot(face_normal(input, in.closest(c).face)) < 0) ++q.flipped_faces;
-  }
+  });
+  q.degenerate_faces = degenerate[0] + degenerate[1];
+  q.flipped_faces = flipped[0] + flipped[1];
   return q;
 }
 

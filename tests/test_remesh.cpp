@@ -73,19 +73,40 @@ TEST(Remesh, CgalDemoMeshesKeepTopologyAndStayClose) {
     int levels;
     std::size_t base_faces;
   };
-  // ChineseDragon-10kv has two boundary loops; elephant has genus 3.
-  for (const Case c : {Case{"elephant.off", 4, 0}, Case{"ChineseDragon-10kv.off", 4, 0}, Case{"bunny00.off", 4, 1200}}) {
+  // ChineseDragon-10kv has two boundary loops; elephant has genus 3. Both need the automatic base to grow (their
+  // thin parts); 3 levels keep the test short and give the same maximum as 4 (docs/benchmarks.md).
+  for (const Case c : {Case{"elephant.off", 3, 0}, Case{"ChineseDragon-10kv.off", 3, 0}, Case{"bunny00.off", 4, 1200}}) {
     SCOPED_TRACE(c.name);
     const TriangleMesh input = read_mesh(demo_mesh(c.name)).mesh;
     const RemeshResult r = remesh(input, {.levels = c.levels, .base_faces = c.base_faces});
     EXPECT_EQ(recover_hierarchy(r.mesh).depth(), c.levels);
     EXPECT_EQ(r.mesh.num_faces(), r.base.num_faces() << (2 * c.levels));
     expect_same_topology(input, r.mesh);
-    // What is reached today (docs/benchmarks.md); the issue's targets are 0.5%, 0.1% and no flipped or
-    // degenerate face.
-    EXPECT_LT(r.quality.max_percent, 2.0);
+    // The issue's targets, which the automatic base pursues; a given (here small) base is kept as it is.
+    EXPECT_LE(r.quality.max_percent, c.base_faces == 0 ? 0.5 : 1.0);
     EXPECT_LT(r.quality.rms_percent, 0.1);
+    // What is reached today (docs/benchmarks.md); the issue asks for no flipped or degenerate face.
     EXPECT_LT(r.quality.flipped_faces, r.mesh.num_faces() / 200);
     EXPECT_LT(r.quality.degenerate_faces, r.mesh.num_faces() / 10000 + 1);
+    if (c.base_faces == 0) {
+      EXPECT_GT(r.attempts, 1) << "the first base (faces / 16) is too coarse for this mesh";
+      EXPECT_GT(r.base.num_faces(), input.num_faces() / 16);
+    } else {
+      EXPECT_EQ(r.attempts, 1);  // a given base size is kept
+    }
   }
+}
+
+TEST(Remesh, AutomaticBaseGrowsOnlyUntilTheTargetIsMet) {
+  const TriangleMesh input = read_mesh(demo_mesh("elephant.off")).mesh;
+  const RemeshResult once = remesh(input, {.levels = 2, .max_attempts = 1});
+  EXPECT_EQ(once.attempts, 1);
+  const RemeshResult grown = remesh(input, {.levels = 2});
+  EXPECT_GT(grown.attempts, 1);
+  EXPECT_LT(grown.quality.max_percent, once.quality.max_percent);
+  // A target the first attempt meets stops there.
+  const RemeshResult easy = remesh(input, {.levels = 2, .max_hausdorff_percent = 1.5 * once.quality.max_percent});
+  EXPECT_EQ(easy.attempts, 1);
+  EXPECT_EQ(easy.base.num_faces(), once.base.num_faces());
+  EXPECT_THROW(remesh(input, {.max_attempts = 0}), InvalidArgument);
 }

@@ -14,8 +14,16 @@ namespace rugosa {
 /// Options of remesh().
 struct RemeshOptions {
   int levels = 4;              ///< rounds of 1-to-4 subdivision over the base mesh (1..8)
-  std::size_t base_faces = 0;  ///< faces of the base mesh; 0: about the input's faces / 16 (at least 64)
-  /// Called with the fraction done, from 0 to 1 (for a progress bar); may be empty.
+  std::size_t base_faces = 0;  ///< faces of the base mesh; 0: automatic (see max_hausdorff_percent)
+  /// With the automatic base size: the base starts at the input's faces / 16 (at least 64), and while the
+  /// two-sided Hausdorff distance exceeds this (in % of the bounding-box diagonal) the base doubles and the
+  /// remeshing starts again, at most max_attempts times and up to half the input's faces. 0: one attempt.
+  double max_hausdorff_percent = 0.5;
+  int max_attempts = 4;
+  /// Measure RemeshResult::quality (sampling both surfaces: about a third of the time on large outputs). Without
+  /// it the quality stays zero and the automatic base makes one attempt.
+  bool measure_quality = true;
+  /// Called with the fraction done of the current attempt, from 0 to 1 (for a progress bar); may be empty.
   std::function<void(double)> progress;
 };
 
@@ -39,13 +47,16 @@ struct RemeshResult {
   std::size_t closest_point = 0;    ///< moved to the closest input point (no ray hit close enough)
   std::size_t kept_prediction = 0;  ///< left at their prediction, because moving them folded a face
   std::size_t relaxed = 0;          ///< relaxations of vertices of faces that still folded (a vertex may count twice)
+  int attempts = 1;                 ///< remeshings made (more than 1 when the base had to grow)
 };
 
 /// Remeshes a manifold triangle mesh into a semi-regular one: a base mesh by topology-preserving quadric edge
 /// collapse (CGAL's Garland-Heckbert), its vertices moved to the input surface; then, `levels` times, a 1-to-4
 /// split whose new vertices are predicted by Zorin's modified Butterfly and moved onto the input along the
 /// normal (falling back to the closest point), undone where it would fold a face. Genus, components and boundary
-/// loops are kept. \throw MeshError for a non-manifold or empty mesh; InvalidArgument for bad options.
+/// loops are kept. With the automatic base size, a base too coarse for the input's thin parts is doubled until the
+/// Hausdorff distance meets RemeshOptions::max_hausdorff_percent (the best attempt is returned).
+/// \throw MeshError for a non-manifold or empty mesh; InvalidArgument for bad options.
 RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options = {});
 
 /// The quality of `output` as a remeshing of `input` (see RemeshQuality).
