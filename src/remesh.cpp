@@ -63,7 +63,6 @@ class Surface {
     const auto [q, it] = tree_.closest_point_and_primitive(to_point(p));
     return {to_vec(q), static_cast<Index>(it - soup_.begin())};
   }
-  double distance(const Vec3& p) const { return (closest(p).point - p).norm(); }
 
   // The nearest crossing of the line p + t n, |t| <= reach, where the surface faces the same way as n.
   std::optional<Vec3> along(const Vec3& p, const Vec3& n, double reach) const {
@@ -275,11 +274,16 @@ RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
   // Automatic base: a base too coarse for thin parts (an elephant's tusks, a dragon's claws) leaves them out, or
   // spans them with faces far from the surface. A finer base fixes both, but each doubling doubles the output, so
   // it stops as soon as the target is met.
+  // Growth stops at a quarter of the input's faces, and before the output would pass 8M faces (about 1 GB), so
+  // that a large scan does not grow out of memory.
   std::size_t base_faces = std::max<std::size_t>(64, input.num_faces() / 16);
-  const std::size_t largest = std::max<std::size_t>(base_faces, input.num_faces() / 2);
+  const std::size_t largest = std::max<std::size_t>(base_faces, input.num_faces() / 4);
+  const std::size_t largest_output = std::size_t{1} << 23;
   RemeshResult best = remesh_once(input, surface, base_faces, options);
   for (int attempt = 2; attempt <= options.max_attempts && options.measure_quality; ++attempt) {
-    if (best.quality.max_percent <= options.max_hausdorff_percent || 2 * base_faces > largest) break;
+    if (best.quality.max_percent <= options.max_hausdorff_percent || 2 * base_faces > largest ||
+        (2 * base_faces << (2 * options.levels)) > largest_output)
+      break;
     base_faces *= 2;
     RemeshResult next = remesh_once(input, surface, base_faces, options);
     next.attempts = attempt;
@@ -296,8 +300,10 @@ RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& outp
   const Surface in(input), out(output);
   double sum2 = 0;
   std::size_t count = 0;
-  // Sample i < #V is vertex i; then two per face: its centroid and the midpoint of its first edge.
-  auto sample = [&](const TriangleMesh& from, const Surface& to, double& worst) {
+  // Sample i < #V is vertex i; then two per face: its centroid and the midpoint of its first edge. The nearest
+  // face to each centroid is kept in `centroid_faces` when given (the flipped-face test reuses it).
+  auto sample = [&](const TriangleMesh& from, const Surface& to, double& worst, std::vector<Index>* centroid_faces) {
+    if (centroid_faces) centroid_faces->resize(from.num_faces());
     const std::size_t nv = from.num_vertices(), n = nv + 2 * std::size_t{from.num_faces()};
     std::array<double, 2> part_worst{0, 0}, part_sum2{0, 0};
     detail::for_two_halves(n, kMinParallel, [&](std::size_t first, std::size_t last) {
@@ -311,7 +317,9 @@ RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& outp
           const Vec3 &a = from.positions[t[0]], &b = from.positions[t[1]], &c = from.positions[t[2]];
           p = (i - nv) % 2 == 0 ? Vec3((a + b + c) / 3.0) : Vec3((a + b) / 2.0);
         }
-        const double d = to.distance(p);
+        const Surface::Hit hit = to.closest(p);
+        const double d = (hit.point - p).norm();
+        if (centroid_faces && i >= nv && (i - nv) % 2 == 0) (*centroid_faces)[(i - nv) / 2] = hit.face;
         part_worst[part] = std::max(part_worst[part], d);
         part_sum2[part] += d * d;
       }
@@ -321,8 +329,9 @@ RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& outp
     count += n;
   };
   double to_out = 0, to_in = 0;
-  sample(input, out, to_out);
-  sample(output, in, to_in);
+  std::vector<Index> nearest_input_face;
+  sample(input, out, to_out, nullptr);
+  sample(output, in, to_in, &nearest_input_face);
   const double pc = q.diagonal > 0 ? 100.0 / q.diagonal : 0.0;
   q.input_to_output_max_percent = to_out * pc;
   q.output_to_input_max_percent = to_in * pc;
@@ -342,8 +351,7 @@ RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& outp
         ++degenerate[part];
         continue;
       }
-      const Vec3 c = (output.positions[t[0]] + output.positions[t[1]] + output.positions[t[2]]) / 3.0;
-      if (n.dot(face_normal(input, in.closest(c).face)) < 0) ++flipped[part];
+      if (n.dot(face_normal(input, nearest_input_face[f])) < 0) ++flipped[part];  // at the centroid's nearest point
     }
   });
   q.degenerate_faces = degenerate[0] + degenerate[1];

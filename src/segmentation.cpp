@@ -81,12 +81,17 @@ Clustering kmeans(const Features& f, const KMeansOptions& options) {
   if (options.clusters < 1) throw InvalidArgument("the number of clusters must be at least 1");
   if (n == 0 || f.dimension == 0) throw InvalidArgument("k-means needs at least one vertex and one feature");
   // k-means++ seeding over the points sorted by value, so that the vertex numbering does not matter.
-  std::vector<Index> order(n);
-  std::iota(order.begin(), order.end(), Index{0});
-  std::sort(order.begin(), order.end(), [&](Index a, Index b) {
-    const auto ra = f.row(a), rb = f.row(b);
-    return std::lexicographical_compare(ra.begin(), ra.end(), rb.begin(), rb.end());
+  // The first feature travels with the index, so that most comparisons read one contiguous array.
+  std::vector<std::pair<double, Index>> keyed(n);
+  for (Index i = 0; i < n; ++i) keyed[i] = {f.row(i)[0], i};
+  std::sort(keyed.begin(), keyed.end(), [&](const auto& a, const auto& b) {
+    if (a.first != b.first) return a.first < b.first;
+    const auto ra = f.row(a.second), rb = f.row(b.second);
+    return std::lexicographical_compare(ra.begin() + 1, ra.end(), rb.begin() + 1, rb.end());
   });
+  std::vector<Index> order(n);
+  for (Index i = 0; i < n; ++i) order[i] = keyed[i].second;
+  keyed = {};
   std::uint64_t rng = options.seed;
   std::vector<std::vector<double>> centroids;
   std::vector<double> d2(n, INFINITY);

@@ -17,7 +17,8 @@ struct RemeshOptions {
   std::size_t base_faces = 0;  ///< faces of the base mesh; 0: automatic (see max_hausdorff_percent)
   /// With the automatic base size: the base starts at the input's faces / 16 (at least 64), and while the
   /// two-sided Hausdorff distance exceeds this (in % of the bounding-box diagonal) the base doubles and the
-  /// remeshing starts again, at most max_attempts times and up to half the input's faces. 0: one attempt.
+  /// remeshing starts again, at most max_attempts times, up to a quarter of the input's faces and while the output
+  /// stays within 8M faces. 0: one attempt.
   double max_hausdorff_percent = 0.5;
   int max_attempts = 4;
   /// Measure RemeshResult::quality (sampling both surfaces: about a third of the time on large outputs). Without
