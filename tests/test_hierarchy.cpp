@@ -206,3 +206,17 @@ TEST(Hierarchy, LevelMeshRejectsMissingLevels) {
   EXPECT_THROW(level_mesh(h, m, -1), InvalidArgument);
   EXPECT_EQ(level_mesh(h, m, 1).num_faces(), m.num_faces());
 }
+
+TEST(Hierarchy, FacesThatDisagreeOnOrientationChangeNothing) {
+  const TriangleMesh sphere = make_example(ExampleShape::Sphere, {.levels = 3}).mesh;
+  TriangleMesh m = sphere;
+  for (Index f = 0; f < m.num_faces(); f += 3) std::swap(m.triangles[f][1], m.triangles[f][2]);
+  ASSERT_GT(validate(m).inconsistent_orientation_edges, 0u);
+  const TriangleMesh shuffled_m = shuffled(m, 9);
+  const SubdivisionHierarchy h = recover_hierarchy(shuffled_m);
+  EXPECT_EQ(h.depth(), 3) << h.stop_reason;
+  expect_consistent(h, shuffled_m);
+  const SubdivisionHierarchy reference = recover_hierarchy(sphere);
+  for (int j = 0; j <= 3; ++j) EXPECT_EQ(h.levels[j].triangles.size(), reference.levels[j].triangles.size());
+  EXPECT_EQ(h.levels[0].num_vertices, reference.levels[0].num_vertices);
+}

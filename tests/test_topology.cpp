@@ -91,3 +91,23 @@ TEST(Subdivision, OneToFourCountsAndEuler) {
     m = fine;
   }
 }
+
+TEST(Topology, NumberEdgesIsBuildTopologysNumbering) {
+  for (ExampleShape shape : {ExampleShape::Sphere, ExampleShape::Torus, ExampleShape::Patch}) {
+    const TriangleMesh m = test::shuffled(make_example(shape, {.levels = 3}).mesh, 7);
+    const MeshTopology t = build_topology(m);
+    const EdgeNumbering n = number_edges(m.triangles, m.num_vertices());
+    EXPECT_EQ(n.edges, t.edges);
+    EXPECT_EQ(n.face_edges, t.face_edges);
+    EXPECT_EQ(n.max_faces_per_edge, 2u);
+    // Subdividing from the numbering alone gives the same fine mesh.
+    EXPECT_EQ(subdivide_1to4(m.triangles, m.num_vertices(), n.face_edges, t.num_edges()).triangles,
+              subdivide_1to4(m, t).triangles);
+  }
+  // Three faces on one edge.
+  const std::vector<Triangle> fan = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};
+  const EdgeNumbering n = number_edges(fan, 5);
+  EXPECT_EQ(n.max_faces_per_edge, 3u);
+  EXPECT_EQ(n.edges.size(), 7u);
+  EXPECT_EQ(n.edges[0], (std::array<Index, 2>{0, 1}));
+}
