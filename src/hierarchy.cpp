@@ -409,9 +409,10 @@ int depth_of(std::span<const Triangle> tris, Index nv) {
   return static_cast<int>(coarsen_all(faces, facts, nv, -1, reason, components).size());
 }
 
-// Each component's own depth, in the order of their first faces.
-std::vector<int> component_depths(const TriangleMesh& mesh) {
+// Each component's own depth, in the order of their first faces; `whole_depth` when there is one component.
+std::vector<int> component_depths(const TriangleMesh& mesh, int whole_depth) {
   const FaceComponents comps = face_components(build_topology(mesh));
+  if (comps.count <= 1) return std::vector<int>(comps.count, whole_depth);
   std::vector<std::vector<Triangle>> parts(comps.count);
   for (Index f = 0; f < mesh.num_faces(); ++f) parts[comps.component_of_face[f]].push_back(mesh.triangles[f]);
   std::vector<int> depths;
@@ -550,12 +551,9 @@ SubdivisionHierarchy recover_hierarchy(const TriangleMesh& mesh, const Hierarchy
     steps.resize(steps.size() - 1 - bad);
     h.stop_reason = steps.empty() ? why : "the base mesh is not subdivided: " + why;
   }
-  // Each component's own depth, when there are several (the whole mesh gets the smallest).
-  if (components == 1)
-    h.component_levels = {h.depth()};
-  else if (mesh.num_faces() > 0)
-    h.component_levels = component_depths(mesh);
-  if (h.component_levels.size() == 1) h.component_levels[0] = h.depth();
+  // Each component's own depth, when there are several (the whole mesh gets the smallest). The crawl counted the
+  // components unless its first step failed.
+  h.component_levels = components == 1 ? std::vector<int>{h.depth()} : component_depths(mesh, h.depth());
   return h;
 }
 
