@@ -47,12 +47,6 @@ Surface to_surface(const TriangleMesh& m) {
   return s;
 }
 
-double diagonal(const TriangleMesh& m) {
-  Vec3 lo = m.positions[0], hi = m.positions[0];
-  for (const Vec3& p : m.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  return (hi - lo).norm();
-}
-
 double area(const TriangleMesh& m) {
   double a = 0;
   for (Index f = 0; f < m.num_faces(); ++f) a += face_area(m, f);
@@ -69,7 +63,8 @@ void rugosa_remesh(benchmark::State& state) {
   rugosa_faces[i] = r.mesh.num_faces();
   // CGAL's sampled one-sided Hausdorff distances, 4 samples per face of the sampled mesh (plus its vertices).
   const Surface a = to_surface(in), b = to_surface(r.mesh);
-  const double d = diagonal(in);
+  const auto [lo, hi] = bounding_box(in);
+  const double d = (hi - lo).norm();
   const double in_to_out = PMP::approximate_Hausdorff_distance<CGAL::Sequential_tag>(
       a, b, CGAL::parameters::number_of_points_on_faces(4 * in.num_faces()));
   const double out_to_in = PMP::approximate_Hausdorff_distance<CGAL::Sequential_tag>(

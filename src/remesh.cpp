@@ -12,6 +12,7 @@
 #include <rugosa/errors.hpp>
 #include <rugosa/lifting.hpp>
 #include <rugosa/remesh.hpp>
+#include <rugosa/roughness.hpp>
 #include <rugosa/topology.hpp>
 #include <rugosa/validation.hpp>
 
@@ -134,13 +135,6 @@ bool folds(const std::vector<Vec3>& x, const Triangle& t, const Vec3& reference,
   return n.dot(reference) <= 0 || n.squaredNorm() <= min_area2;
 }
 
-double mean_edge_length(const TriangleMesh& m) {
-  double sum = 0;
-  for (const Triangle& t : m.triangles)
-    for (int k = 0; k < 3; ++k) sum += (m.positions[t[k]] - m.positions[t[(k + 1) % 3]]).norm();
-  return m.triangles.empty() ? 0.0 : sum / (3.0 * m.triangles.size());
-}
-
 }  // namespace
 
 namespace {
@@ -186,7 +180,7 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
     const Index nv = current.num_vertices();
     const auto& edges = h.levels[0].edges;
     const auto& fine = h.levels[1].triangles;
-    const double reach = 0.5 * mean_edge_length(current);
+    const double reach = 0.5 * mean_half_edge_length(current);
 
     // Each new vertex along the normal of its edge (the mean of its two faces' normals in M^level); where that
     // folds a face (against its parent's normal), the closest point instead, and then the prediction.
