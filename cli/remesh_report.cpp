@@ -55,7 +55,8 @@ nlohmann::ordered_json remesh_report(const TriangleMesh& input, const RemeshResu
           {"flipped_faces", q.flipped_faces},
           {"degenerate_faces", q.degenerate_faces},
           {"new_vertices", {{"along_normal", r.along_normal}, {"closest_point", r.closest_point},
-                            {"kept_prediction", r.kept_prediction}}},
+                            {"relaxed", r.relaxed}, {"kept_prediction", r.kept_prediction},
+                            {"midpoint", r.midpoint}}},
           {"topology", {{"input", topology(vi)}, {"output", topology(vo)}}}};
 }
 
@@ -68,14 +69,16 @@ std::string remesh_report_text(const nlohmann::ordered_json& j) {
       "  Hausdorff distance: max {:.4f}% (input to output {:.4f}%, output to input {:.4f}%), RMS {:.4f}% "
       "of the bounding-box diagonal\n"
       "  flipped faces {}, degenerate faces {}\n"
-      "  new vertices: {} along the normal, {} at the closest point, {} kept at the prediction\n"
+      "  new vertices: {} along the normal, {} at the closest point, {} relaxed, {} kept at the "
+      "prediction, {} at the edge midpoint\n"
       "  topology: genus {}, {} components, {} boundary loops (input: {}, {}, {})\n",
       j["levels"].get<int>(), j["base"]["faces"].get<std::size_t>(), j["output"]["vertices"].get<std::size_t>(),
       j["output"]["faces"].get<std::size_t>(), j["recovered_levels"].get<int>(), hd["max"].get<double>(),
       hd["input_to_output_max"].get<double>(), hd["output_to_input_max"].get<double>(), hd["rms"].get<double>(),
       j["flipped_faces"].get<std::size_t>(), j["degenerate_faces"].get<std::size_t>(),
       j["new_vertices"]["along_normal"].get<std::size_t>(), j["new_vertices"]["closest_point"].get<std::size_t>(),
-      j["new_vertices"]["kept_prediction"].get<std::size_t>(), to["genus"].get<long>(),
+      j["new_vertices"]["relaxed"].get<std::size_t>(), j["new_vertices"]["kept_prediction"].get<std::size_t>(),
+      j["new_vertices"]["midpoint"].get<std::size_t>(), to["genus"].get<long>(),
       to["components"].get<std::size_t>(), to["boundary_loops"].get<std::size_t>(), ti["genus"].get<long>(),
       ti["components"].get<std::size_t>(), ti["boundary_loops"].get<std::size_t>());
 }

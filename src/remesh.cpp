@@ -30,11 +30,15 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <optional>
+#include <unordered_map>
 
 namespace rugosa {
 namespace {
 
 constexpr std::size_t kMinParallel = 1 << 14;  // surface queries: a thread pays for itself from here
+// A new face must make less than about 84 degrees with the input's normal, not just 90: the children of a face at
+// their edges' midpoints lie in its plane, and their nearest input normals differ a little from its own.
+constexpr double kMinCos = 0.1;
 using K = CGAL::Simple_cartesian<double>;
 using Point = K::Point_3;
 using Soup = std::vector<K::Triangle_3>;
@@ -47,13 +51,15 @@ Vec3 to_vec(const Point& p) { return {p.x(), p.y(), p.z()}; }
 // The input surface, for closest points and rays.
 class Surface {
  public:
-  explicit Surface(const TriangleMesh& mesh) : mesh_(mesh) {
+  // `with_normals`: also prepare normal_at().
+  explicit Surface(const TriangleMesh& mesh, bool with_normals = false) : mesh_(mesh) {
     soup_.reserve(mesh.num_faces());
     for (const Triangle& t : mesh.triangles)
       soup_.emplace_back(to_point(mesh.positions[t[0]]), to_point(mesh.positions[t[1]]), to_point(mesh.positions[t[2]]));
     tree_.insert(soup_.begin(), soup_.end());
     tree_.build();
     tree_.accelerate_distance_queries();
+    if (with_normals) prepare_normals();
   }
 
   struct Hit {
@@ -87,10 +93,54 @@ class Surface {
   }
   const TriangleMesh& mesh() const { return mesh_; }
 
+  // The surface's normal at a closest point: the face's normal inside it, and on an edge or at a vertex, where the
+  // face is one of several equally near, the angle-weighted pseudo-normal of that edge or vertex (Baerentzen &
+  // Aanaes), which does not depend on which of them the query returned. \pre constructed with_normals
+  Vec3 normal_at(const Hit& hit) const {
+    const Triangle& t = mesh_.triangles[hit.face];
+    const Vec3 &a = mesh_.positions[t[0]], &b = mesh_.positions[t[1]], &c = mesh_.positions[t[2]];
+    const Vec3 u = b - a, v = c - a, w = hit.point - a;
+    const double uu = u.dot(u), uv = u.dot(v), vv = v.dot(v), wu = w.dot(u), wv = w.dot(v);
+    const double det = uu * vv - uv * uv;
+    if (!(det > 0)) return face_normals_[hit.face];
+    const double l1 = (vv * wu - uv * wv) / det, l2 = (uu * wv - uv * wu) / det;
+    const std::array<double, 3> bary{1 - l1 - l2, l1, l2};
+    constexpr double kOn = 1e-9;  // a barycentric coordinate this small puts the point on the opposite edge
+    int zeros = 0, last_zero = 0, last_other = 0;
+    for (int i = 0; i < 3; ++i) (bary[i] < kOn ? (++zeros, last_zero) : last_other) = i;
+    if (zeros == 0) return face_normals_[hit.face];
+    if (zeros == 1) return edge_normals_[face_edges_[hit.face][(last_zero + 1) % 3]];
+    return vertex_normals_[t[last_other]];
+  }
+
  private:
+  void prepare_normals() {
+    const Index nf = mesh_.num_faces();
+    face_normals_.resize(nf);
+    vertex_normals_.assign(mesh_.num_vertices(), Vec3::Zero());
+    for (Index f = 0; f < nf; ++f) {
+      const Triangle& t = mesh_.triangles[f];
+      face_normals_[f] = face_normal(mesh_, f);
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 e1 = mesh_.positions[t[(k + 1) % 3]] - mesh_.positions[t[k]];
+        const Vec3 e2 = mesh_.positions[t[(k + 2) % 3]] - mesh_.positions[t[k]];
+        vertex_normals_[t[k]] += std::atan2(e1.cross(e2).norm(), e1.dot(e2)) * face_normals_[f];
+      }
+    }
+    for (Vec3& n : vertex_normals_) n.normalize();
+    const EdgeNumbering numbering = number_edges(mesh_.triangles, mesh_.num_vertices());
+    face_edges_ = numbering.face_edges;
+    edge_normals_.assign(numbering.edges.size(), Vec3::Zero());
+    for (Index f = 0; f < nf; ++f)
+      for (Index e : face_edges_[f]) edge_normals_[e] += face_normals_[f];
+    for (Vec3& n : edge_normals_) n.normalize();
+  }
+
   const TriangleMesh& mesh_;
   Soup soup_;
   Tree tree_;
+  std::vector<Vec3> face_normals_, edge_normals_, vertex_normals_;
+  std::vector<std::array<Index, 3>> face_edges_;
 };
 
 // Topology-preserving quadric edge collapse down to about `faces` faces.
@@ -129,10 +179,68 @@ Vec3 raw_normal(const std::vector<Vec3>& x, const Triangle& t) {
   return (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]);
 }
 
+// Where a new vertex goes, from the most faithful to the safest (RemeshResult::new_vertices counts them).
+enum class Placement : int { AlongNormal, Closest, Relaxed, Quarter, Half, Prediction, Midpoint };
+
 // A face "folds" when its normal turns by more than 90 degrees from `reference` or its area vanishes.
-bool folds(const std::vector<Vec3>& x, const Triangle& t, const Vec3& reference, double min_area2) {
+bool folds(const std::vector<Vec3>& x, const Triangle& t, const Vec3& reference, double min_area2,
+           double min_cos = 0) {
   const Vec3 n = raw_normal(x, t);
-  return n.dot(reference) <= 0 || n.squaredNorm() <= min_area2;
+  return n.dot(reference) <= min_cos * n.norm() * reference.norm() || n.squaredNorm() <= min_area2;
+}
+
+// A base face whose plane turns too far from the input's normal, at its centroid or where its corner children
+// would have theirs, passes that on to all its descendants. Flipping one of its edges often removes it.
+bool base_face_folds(const std::vector<Vec3>& x, const Triangle& t, const Surface& surface) {
+  const Vec3 &a = x[t[0]], &b = x[t[1]], &c = x[t[2]];
+  for (const Vec3& p : {Vec3((a + b + c) / 3.0), Vec3((4 * a + b + c) / 6.0), Vec3((a + 4 * b + c) / 6.0),
+                        Vec3((a + b + 4 * c) / 6.0)})
+    if (folds(x, t, surface.normal_at(surface.closest(p)), 0, kMinCos)) return true;
+  return false;
+}
+
+// Flips edges of folding base faces where both new faces pass, no edge is doubled and the genus is kept (a flip
+// never changes it). Linear passes; a few suffice.
+void flip_folding_base_edges(TriangleMesh& base, const Surface& surface) {
+  auto key = [](Index a, Index b) { return (std::uint64_t{a} << 32) | b; };
+  std::unordered_map<std::uint64_t, Index> half;  // directed edge a -> b to its face
+  auto insert = [&](Index f) {
+    const Triangle& t = base.triangles[f];
+    for (int k = 0; k < 3; ++k) half[key(t[k], t[(k + 1) % 3])] = f;
+  };
+  auto erase = [&](Index f) {
+    const Triangle& t = base.triangles[f];
+    for (int k = 0; k < 3; ++k) half.erase(key(t[k], t[(k + 1) % 3]));
+  };
+  for (Index f = 0; f < base.num_faces(); ++f) insert(f);
+  for (int pass = 0; pass < 8; ++pass) {
+    bool changed = false;
+    for (Index f = 0; f < base.num_faces(); ++f) {
+      if (!base_face_folds(base.positions, base.triangles[f], surface)) continue;
+      for (int k = 0; k < 3; ++k) {
+        const Triangle t = base.triangles[f];
+        const Index a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
+        const auto other = half.find(key(b, a));
+        if (other == half.end()) continue;  // a boundary edge
+        const Index g = other->second;
+        const Triangle& u = base.triangles[g];
+        Index d = u[0] == a || u[0] == b ? (u[1] == a || u[1] == b ? u[2] : u[1]) : u[0];
+        if (d == c || half.count(key(c, d)) || half.count(key(d, c))) continue;  // the new edge exists already
+        const Triangle f_new{a, d, c}, g_new{d, b, c};
+        if (base_face_folds(base.positions, f_new, surface) || base_face_folds(base.positions, g_new, surface))
+          continue;
+        erase(f);
+        erase(g);
+        base.triangles[f] = f_new;
+        base.triangles[g] = g_new;
+        insert(f);
+        insert(g);
+        changed = true;
+        break;
+      }
+    }
+    if (!changed) break;
+  }
 }
 
 }  // namespace
@@ -166,6 +274,7 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
       if (!changed) break;
     }
   }
+  flip_folding_base_edges(r.base, surface);
 
   TriangleMesh current = r.base;
   const LiftingOptions prediction{.predict = Prediction::Zorin};
@@ -182,11 +291,11 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
     const auto& fine = h.levels[1].triangles;
     const double reach = 0.5 * mean_half_edge_length(current);
 
-    // Each new vertex along the normal of its edge (the mean of its two faces' normals in M^level); where that
-    // folds a face (against its parent's normal), the closest point instead, and then the prediction.
+    // Each new vertex along the normal of its edge (the mean of its two faces' normals in M^level), else at the
+    // closest point.
     const MeshTopology topo = build_topology(current.triangles, nv);
     std::vector<Vec3> closest(edges.size());
-    std::vector<char> stage(edges.size(), 0);  // 0 along the normal, 1 closest point, 2 prediction
+    std::vector<Placement> placement(edges.size(), Placement::AlongNormal);
     detail::for_two_halves(edges.size(), kMinParallel, [&](std::size_t first, std::size_t last) {
       for (std::size_t e = first; e < last; ++e) {
         Vec3 n = Vec3::Zero();
@@ -196,54 +305,122 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
         closest[e] = surface.closest(p).point;
         const auto hit = n.squaredNorm() > 0 ? surface.along(p, n.normalized(), reach) : std::nullopt;
         x[nv + e] = hit ? *hit : closest[e];
-        stage[e] = hit ? 0 : 1;
+        placement[e] = hit ? Placement::AlongNormal : Placement::Closest;
       }
     });
     double mean_area2 = 0;
     for (const Triangle& t : fine) mean_area2 += raw_normal(predicted, t).squaredNorm();
     const double min_area2 = 1e-24 * mean_area2 / std::max<std::size_t>(1, fine.size());
-    // A face folds when it faces away from the input surface nearest to its first centroid.
-    std::vector<Vec3> normals(fine.size());
+    // A face folds when it turns more than about 84 degrees (kMinCos) from the input's normal at the point nearest
+    // its centroid (the quality report counts it as flipped beyond 90), or has no area.
+    // Below the finest level a face is also checked at the centroids its corner children would have at their
+    // edges' midpoints, where they lie in its plane (the last placement its children can fall back to).
+    const bool look_ahead = level + 1 < options.levels;
+    const int samples = look_ahead ? 4 : 1;
+    std::vector<Vec3> reference(samples * fine.size());
+    auto refresh = [&](Index f) {
+      const Triangle& t = fine[f];
+      const Vec3 &a = x[t[0]], &b = x[t[1]], &c = x[t[2]];
+      reference[samples * f] = surface.normal_at(surface.closest((a + b + c) / 3.0));
+      if (samples == 1) return;
+      reference[samples * f + 1] = surface.normal_at(surface.closest((4 * a + b + c) / 6.0));
+      reference[samples * f + 2] = surface.normal_at(surface.closest((a + 4 * b + c) / 6.0));
+      reference[samples * f + 3] = surface.normal_at(surface.closest((a + b + 4 * c) / 6.0));
+    };
+    auto face_folds = [&](Index f) {
+      for (int k = 0; k < samples; ++k)
+        if (folds(x, fine[f], reference[samples * f + k], min_area2, kMinCos)) return true;
+      return false;
+    };
     detail::for_two_halves(fine.size(), kMinParallel, [&](std::size_t first, std::size_t last) {
-      for (std::size_t f = first; f < last; ++f) {
-        const Triangle& t = fine[f];
-        normals[f] = face_normal(surface.mesh(), surface.closest((x[t[0]] + x[t[1]] + x[t[2]]) / 3.0).face);
-      }
+      for (std::size_t f = first; f < last; ++f) refresh(static_cast<Index>(f));
     });
-    for (int pass = 0; pass < 8; ++pass) {
-      bool changed = false;
-      for (Index f = 0; f < fine.size(); ++f) {
-        if (!folds(x, fine[f], normals[f], min_area2)) continue;
+    std::vector<Index> work;
+    for (Index f = 0; f < fine.size(); ++f)
+      if (face_folds(f)) work.push_back(f);
+    // The new vertices of a folding face step back, one placement per round, until no face folds: to the closest
+    // point, to the surface point nearest their neighbours' centroid (boundary vertices skip this), a quarter and
+    // half the way from there to the prediction, the prediction, and their edge's midpoint. A face whose new
+    // vertices are all at midpoints lies in its parent's plane, so it folds only where its parent does. Each
+    // vertex steps back at most six times.
+    const MeshTopology fine_topo = build_topology(fine, static_cast<Index>(x.size()));
+    auto on_boundary = [&](Index v) {
+      const auto star = fine_topo.edges_of(v);
+      return std::any_of(star.begin(), star.end(), [&](Index e) { return fine_topo.is_boundary_edge(e); });
+    };
+    std::vector<int> moved_in(edges.size(), -1);
+    std::vector<Index> moved;
+    for (int round = 0; !work.empty(); ++round) {
+      moved.clear();
+      for (Index f : work) {
+        if (!face_folds(f)) continue;
         for (Index v : fine[f]) {
-          if (v < nv || stage[v - nv] == 2) continue;
           const Index e = v - nv;
-          ++stage[e];
-          x[v] = stage[e] == 1 ? closest[e] : predicted[v];
-          changed = true;
+          if (v < nv || placement[e] == Placement::Midpoint || moved_in[e] == round) continue;
+          moved_in[e] = round;
+          placement[e] = static_cast<Placement>(static_cast<int>(placement[e]) + 1);
+          if (placement[e] == Placement::Relaxed && on_boundary(v)) placement[e] = Placement::Quarter;
+          switch (placement[e]) {
+            case Placement::Closest: x[v] = closest[e]; break;
+            case Placement::Relaxed: {
+              Vec3 c = Vec3::Zero();
+              const auto star = fine_topo.edges_of(v);
+              for (Index s : star) c += x[fine_topo.other_vertex(s, v)];
+              x[v] = closest[e] = surface.closest(c / static_cast<double>(star.size())).point;
+              break;
+            }
+            case Placement::Quarter: x[v] = 0.75 * closest[e] + 0.25 * predicted[v]; break;
+            case Placement::Half: x[v] = 0.5 * closest[e] + 0.5 * predicted[v]; break;
+            case Placement::Prediction: x[v] = predicted[v]; break;
+            default: x[v] = (x[edges[e][0]] + x[edges[e][1]]) / 2.0; break;
+          }
+          moved.push_back(v);
         }
       }
-      if (!changed) break;
+      work.clear();
+      for (Index v : moved)
+        for (Index s : fine_topo.edges_of(v))
+          for (Index g : fine_topo.edge_faces[s])
+            if (g != kInvalidIndex) work.push_back(g);
+      std::sort(work.begin(), work.end());
+      work.erase(std::unique(work.begin(), work.end()), work.end());
+      for (Index g : work) refresh(g);
     }
-    for (char st : stage) ++(st == 0 ? r.along_normal : st == 1 ? r.closest_point : r.kept_prediction);
-    // What still folds: its new vertices relaxed to the surface point nearest their neighbours' centroid.
-    const MeshTopology fine_topo = build_topology(fine, static_cast<Index>(x.size()));
-    for (int pass = 0; pass < 40; ++pass) {
-      std::vector<Index> bad;
-      for (Index f = 0; f < fine.size(); ++f)
-        if (folds(x, fine[f], normals[f], min_area2))
-          for (Index v : fine[f])
-            if (v >= nv) bad.push_back(v);
-      if (bad.empty()) break;
-      std::sort(bad.begin(), bad.end());
-      bad.erase(std::unique(bad.begin(), bad.end()), bad.end());
-      for (Index v : bad) {
-        Vec3 c = Vec3::Zero();
-        const auto star = fine_topo.edges_of(v);
-        if (std::any_of(star.begin(), star.end(), [&](Index e) { return fine_topo.is_boundary_edge(e); })) continue;
-        for (Index e : star) c += x[fine_topo.other_vertex(e, v)];
-        x[v] = surface.closest(c / static_cast<double>(star.size())).point;
+    // Neighbours settle after a vertex stepped back, so a surface point that folded then may not any more: each
+    // vertex left off the surface takes its last surface point again where none of its faces folds there.
+    std::vector<Index> around;
+    auto faces_around = [&](Index v) {
+      around.clear();
+      for (Index s : fine_topo.edges_of(v))
+        for (Index g : fine_topo.edge_faces[s])
+          if (g != kInvalidIndex && std::find(around.begin(), around.end(), g) == around.end()) around.push_back(g);
+    };
+    for (int pass = 0; pass < 2; ++pass) {
+      for (Index e = 0; e < edges.size(); ++e) {
+        if (placement[e] < Placement::Quarter) continue;
+        const Index v = nv + e;
+        const Vec3 before = x[v];
+        x[v] = closest[e];
+        faces_around(v);
+        for (Index g : around) refresh(g);
+        if (std::none_of(around.begin(), around.end(), [&](Index g) { return face_folds(g); })) {
+          placement[e] = on_boundary(v) ? Placement::Closest : Placement::Relaxed;
+          continue;
+        }
+        x[v] = before;
+        for (Index g : around) refresh(g);
       }
-      r.relaxed += bad.size();
+    }
+    for (const Placement p : placement) {
+      switch (p) {
+        case Placement::AlongNormal: ++r.along_normal; break;
+        case Placement::Closest: ++r.closest_point; break;
+        case Placement::Relaxed: ++r.relaxed; break;
+        case Placement::Quarter:
+        case Placement::Half:
+        case Placement::Prediction: ++r.kept_prediction; break;
+        case Placement::Midpoint: ++r.midpoint; break;
+      }
     }
     current.positions = std::move(x);
     current.triangles = fine;
@@ -263,7 +440,7 @@ RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
   if (options.max_attempts < 1) throw InvalidArgument("remeshing needs at least one attempt");
   if (input.num_faces() == 0) throw MeshError("no faces to remesh");
   require_manifold(input, "the mesh to remesh");
-  const Surface surface(input);
+  const Surface surface(input, true);
   if (options.base_faces > 0) return remesh_once(input, surface, options.base_faces, options);
   // Automatic base: a base too coarse for thin parts (an elephant's tusks, a dragon's claws) leaves them out, or
   // spans them with faces far from the surface. A finer base fixes both, but each doubling doubles the output, so
@@ -291,13 +468,13 @@ RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& outp
   RemeshQuality q;
   const auto [lo, hi] = bounding_box(input);
   q.diagonal = (hi - lo).norm();
-  const Surface in(input), out(output);
+  const Surface in(input, true), out(output);
   double sum2 = 0;
   std::size_t count = 0;
-  // Sample i < #V is vertex i; then two per face: its centroid and the midpoint of its first edge. The nearest
-  // face to each centroid is kept in `centroid_faces` when given (the flipped-face test reuses it).
-  auto sample = [&](const TriangleMesh& from, const Surface& to, double& worst, std::vector<Index>* centroid_faces) {
-    if (centroid_faces) centroid_faces->resize(from.num_faces());
+  // Sample i < #V is vertex i; then two per face: its centroid and the midpoint of its first edge. The surface
+  // normal nearest each centroid is kept in `centroid_normals` when given (the flipped-face test reuses it).
+  auto sample = [&](const TriangleMesh& from, const Surface& to, double& worst, std::vector<Vec3>* centroid_normals) {
+    if (centroid_normals) centroid_normals->resize(from.num_faces());
     const std::size_t nv = from.num_vertices(), n = nv + 2 * std::size_t{from.num_faces()};
     std::array<double, 2> part_worst{0, 0}, part_sum2{0, 0};
     detail::for_two_halves(n, kMinParallel, [&](std::size_t first, std::size_t last) {
@@ -313,7 +490,7 @@ RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& outp
         }
         const Surface::Hit hit = to.closest(p);
         const double d = (hit.point - p).norm();
-        if (centroid_faces && i >= nv && (i - nv) % 2 == 0) (*centroid_faces)[(i - nv) / 2] = hit.face;
+        if (centroid_normals && i >= nv && (i - nv) % 2 == 0) (*centroid_normals)[(i - nv) / 2] = to.normal_at(hit);
         part_worst[part] = std::max(part_worst[part], d);
         part_sum2[part] += d * d;
       }
@@ -323,9 +500,9 @@ RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& outp
     count += n;
   };
   double to_out = 0, to_in = 0;
-  std::vector<Index> nearest_input_face;
+  std::vector<Vec3> nearest_input_normal;
   sample(input, out, to_out, nullptr);
-  sample(output, in, to_in, &nearest_input_face);
+  sample(output, in, to_in, &nearest_input_normal);
   const double pc = q.diagonal > 0 ? 100.0 / q.diagonal : 0.0;
   q.input_to_output_max_percent = to_out * pc;
   q.output_to_input_max_percent = to_in * pc;
@@ -345,7 +522,7 @@ RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& outp
         ++degenerate[part];
         continue;
       }
-      if (n.dot(face_normal(input, nearest_input_face[f])) < 0) ++flipped[part];  // at the centroid's nearest point
+      if (n.dot(nearest_input_normal[f]) < 0) ++flipped[part];  // at the centroid's nearest point
     }
   });
   q.degenerate_faces = degenerate[0] + degenerate[1];

@@ -43,7 +43,20 @@ TEST(Remesh, TetrahedronTwoLevelsLiesOnItsSurface) {
   EXPECT_LT(r.quality.max_percent, 1e-9);
   EXPECT_EQ(r.quality.flipped_faces, 0u);
   EXPECT_EQ(r.quality.degenerate_faces, 0u);
-  EXPECT_EQ(r.along_normal + r.closest_point + r.kept_prediction, 6u + 24u);
+  EXPECT_EQ(r.along_normal + r.closest_point + r.relaxed + r.kept_prediction + r.midpoint, 6u + 24u);
+}
+
+TEST(RemeshQuality, CountsExactlyTheReversedFaces) {
+  // 64 faces on the tetrahedron's faces, 24 of them along its sharp edges, where a face's centroid is as near to
+  // one input face as it may be to a neighbour of it.
+  const TriangleMesh tetra = test::tetrahedron();
+  TriangleMesh out = remesh(tetra, {.levels = 2, .base_faces = 4}).mesh;
+  EXPECT_EQ(remesh_quality(tetra, out).flipped_faces, 0u);
+  for (Index f : {0u, 17u, 42u}) std::swap(out.triangles[f][1], out.triangles[f][2]);
+  const RemeshQuality q = remesh_quality(tetra, out);
+  EXPECT_EQ(q.flipped_faces, 3u);
+  EXPECT_EQ(q.degenerate_faces, 0u);
+  EXPECT_LT(q.max_percent, 1e-9);
 }
 
 TEST(Remesh, BadRequests) {
@@ -85,9 +98,10 @@ TEST(Remesh, CgalDemoMeshesKeepTopologyAndStayClose) {
     // The issue's targets, which the automatic base pursues; a given (here small) base is kept as it is.
     EXPECT_LE(r.quality.max_percent, c.base_faces == 0 ? 0.5 : 1.0);
     EXPECT_LT(r.quality.rms_percent, 0.1);
-    // What is reached today (docs/benchmarks.md); the issue asks for no flipped or degenerate face.
-    EXPECT_LT(r.quality.flipped_faces, r.mesh.num_faces() / 200);
-    EXPECT_LT(r.quality.degenerate_faces, r.mesh.num_faces() / 10000 + 1);
+    // The issue asks for no flipped or degenerate face; what is reached today (docs/benchmarks.md) is at most
+    // 1 in 10,000 flipped (the children of a base face that spans a thin part, where every placement folds).
+    EXPECT_LE(r.quality.flipped_faces, r.mesh.num_faces() / 10000);
+    EXPECT_EQ(r.quality.degenerate_faces, 0u);
     if (c.base_faces == 0) {
       EXPECT_GT(r.attempts, 1) << "the first base (faces / 16) is too coarse for this mesh";
       EXPECT_GT(r.base.num_faces(), input.num_faces() / 16);

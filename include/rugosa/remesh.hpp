@@ -43,18 +43,21 @@ struct RemeshResult {
   TriangleMesh mesh;  ///< semi-regular: `levels` times 1-to-4 subdivided from `base`
   TriangleMesh base;  ///< the base mesh (its vertices lie on the input surface)
   RemeshQuality quality;
-  // Over all levels, how the new vertices were placed.
-  std::size_t along_normal = 0;     ///< moved onto the input along the normal (ray casting)
-  std::size_t closest_point = 0;    ///< moved to the closest input point (no ray hit close enough)
-  std::size_t kept_prediction = 0;  ///< left at their prediction, because moving them folded a face
-  std::size_t relaxed = 0;          ///< relaxations of vertices of faces that still folded (a vertex may count twice)
+  // Where the new vertices of all levels ended up (each counted once). A placement is given up for the next one
+  // when it folds a face (see remesh()).
+  std::size_t along_normal = 0;     ///< on the input along the normal (ray casting)
+  std::size_t closest_point = 0;    ///< at the closest input point (no ray hit close enough, or the hit folded)
+  std::size_t relaxed = 0;          ///< at the input point nearest the centroid of its neighbours
+  std::size_t kept_prediction = 0;  ///< at the subdivision prediction, off the surface
+  std::size_t midpoint = 0;         ///< at the midpoint of its edge, where even the prediction folded a face
   int attempts = 1;                 ///< remeshings made (more than 1 when the base had to grow)
 };
 
 /// Remeshes a manifold triangle mesh into a semi-regular one: a base mesh by topology-preserving quadric edge
 /// collapse (CGAL's Garland-Heckbert), its vertices moved to the input surface; then, `levels` times, a 1-to-4
 /// split whose new vertices are predicted by Zorin's modified Butterfly and moved onto the input along the
-/// normal (falling back to the closest point), undone where it would fold a face. Genus, components and boundary
+/// normal. Where a face folds (faces away from the input face nearest its centroid, or has no area), its new
+/// vertices step back: closest point, relaxed point, prediction, edge midpoint. Genus, components and boundary
 /// loops are kept. With the automatic base size, a base too coarse for the input's thin parts is doubled until the
 /// Hausdorff distance meets RemeshOptions::max_hausdorff_percent (the best attempt is returned).
 /// \throw MeshError for a non-manifold or empty mesh; InvalidArgument for bad options.
