@@ -14,6 +14,7 @@ add_library(rugosa
   render.cpp
   compare.cpp
   remesh.cpp
+  closest_point.cpp
   examples.cpp
   io/io.cpp
   io/read_off.cpp

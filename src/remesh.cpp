@@ -7,6 +7,7 @@
 //     (the prediction, rugosa's Prediction::Zorin).
 // The quality measure samples both surfaces like CGAL's approximate_Hausdorff_distance and Metro.
 
+#include "closest_point.hpp"
 #include "parallel.hpp"
 
 #include <rugosa/errors.hpp>
@@ -48,17 +49,20 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 Point to_point(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 Vec3 to_vec(const Point& p) { return {p.x(), p.y(), p.z()}; }
 
-// The input surface, for closest points and rays.
+// A surface for closest points (rugosa's BVH), and optionally rays (CGAL's AABB tree) and normals.
 class Surface {
  public:
-  // `with_normals`: also prepare normal_at().
-  explicit Surface(const TriangleMesh& mesh, bool with_normals = false) : mesh_(mesh) {
-    soup_.reserve(mesh.num_faces());
-    for (const Triangle& t : mesh.triangles)
-      soup_.emplace_back(to_point(mesh.positions[t[0]]), to_point(mesh.positions[t[1]]), to_point(mesh.positions[t[2]]));
-    tree_.insert(soup_.begin(), soup_.end());
-    tree_.build();
-    tree_.accelerate_distance_queries();
+  // `with_rays`: also prepare along(); `with_normals`: also prepare normal_at().
+  explicit Surface(const TriangleMesh& mesh, bool with_rays = false, bool with_normals = false)
+      : mesh_(mesh), nearest_(mesh) {
+    if (with_rays) {
+      soup_.reserve(mesh.num_faces());
+      for (const Triangle& t : mesh.triangles)
+        soup_.emplace_back(to_point(mesh.positions[t[0]]), to_point(mesh.positions[t[1]]),
+                           to_point(mesh.positions[t[2]]));
+      tree_.insert(soup_.begin(), soup_.end());
+      tree_.build();
+    }
     if (with_normals) prepare_normals();
   }
 
@@ -66,9 +70,10 @@ class Surface {
     Vec3 point;
     Index face;
   };
-  Hit closest(const Vec3& p) const {
-    const auto [q, it] = tree_.closest_point_and_primitive(to_point(p));
-    return {to_vec(q), static_cast<Index>(it - soup_.begin())};
+  // `hint`: a face likely near p, such as the previous query's (only for speed).
+  Hit closest(const Vec3& p, Index hint = kInvalidIndex) const {
+    const detail::ClosestPointTree::Result r = nearest_.closest(p, hint);
+    return {r.point, r.face};
   }
 
   // The nearest crossing of the line p + t n, |t| <= reach, where the surface faces the same way as n.
@@ -137,6 +142,7 @@ class Surface {
   }
 
   const TriangleMesh& mesh_;
+  detail::ClosestPointTree nearest_;
   Soup soup_;
   Tree tree_;
   std::vector<Vec3> face_normals_, edge_normals_, vertex_normals_;
@@ -297,12 +303,15 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
     std::vector<Vec3> closest(edges.size());
     std::vector<Placement> placement(edges.size(), Placement::AlongNormal);
     detail::for_two_halves(edges.size(), kMinParallel, [&](std::size_t first, std::size_t last) {
+      Index hint = kInvalidIndex;  // consecutive edges are mostly near each other
       for (std::size_t e = first; e < last; ++e) {
         Vec3 n = Vec3::Zero();
         for (Index f : topo.edge_faces[e])
           if (f != kInvalidIndex) n += raw_normal(current.positions, current.triangles[f]).normalized();
         const Vec3 p = predicted[nv + e];
-        closest[e] = surface.closest(p).point;
+        const Surface::Hit near = surface.closest(p, hint);
+        hint = near.face;
+        closest[e] = near.point;
         const auto hit = n.squaredNorm() > 0 ? surface.along(p, n.normalized(), reach) : std::nullopt;
         x[nv + e] = hit ? *hit : closest[e];
         placement[e] = hit ? Placement::AlongNormal : Placement::Closest;
@@ -318,14 +327,16 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
     const bool look_ahead = level + 1 < options.levels;
     const int samples = look_ahead ? 4 : 1;
     std::vector<Vec3> reference(samples * fine.size());
-    auto refresh = [&](Index f) {
+    auto refresh = [&](Index f, Index hint = kInvalidIndex) {
       const Triangle& t = fine[f];
       const Vec3 &a = x[t[0]], &b = x[t[1]], &c = x[t[2]];
-      reference[samples * f] = surface.normal_at(surface.closest((a + b + c) / 3.0));
-      if (samples == 1) return;
-      reference[samples * f + 1] = surface.normal_at(surface.closest((4 * a + b + c) / 6.0));
-      reference[samples * f + 2] = surface.normal_at(surface.closest((a + 4 * b + c) / 6.0));
-      reference[samples * f + 3] = surface.normal_at(surface.closest((a + b + 4 * c) / 6.0));
+      const Surface::Hit centre = surface.closest((a + b + c) / 3.0, hint);
+      reference[samples * f] = surface.normal_at(centre);
+      if (samples == 1) return centre.face;
+      reference[samples * f + 1] = surface.normal_at(surface.closest((4 * a + b + c) / 6.0, centre.face));
+      reference[samples * f + 2] = surface.normal_at(surface.closest((a + 4 * b + c) / 6.0, centre.face));
+      reference[samples * f + 3] = surface.normal_at(surface.closest((a + b + 4 * c) / 6.0, centre.face));
+      return centre.face;
     };
     auto face_folds = [&](Index f) {
       for (int k = 0; k < samples; ++k)
@@ -333,7 +344,8 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
       return false;
     };
     detail::for_two_halves(fine.size(), kMinParallel, [&](std::size_t first, std::size_t last) {
-      for (std::size_t f = first; f < last; ++f) refresh(static_cast<Index>(f));
+      Index hint = kInvalidIndex;  // siblings are neighbours
+      for (std::size_t f = first; f < last; ++f) hint = refresh(static_cast<Index>(f), hint);
     });
     std::vector<Index> work;
     for (Index f = 0; f < fine.size(); ++f)
@@ -440,7 +452,7 @@ RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
   if (options.max_attempts < 1) throw InvalidArgument("remeshing needs at least one attempt");
   if (input.num_faces() == 0) throw MeshError("no faces to remesh");
   require_manifold(input, "the mesh to remesh");
-  const Surface surface(input, true);
+  const Surface surface(input, true, true);
   if (options.base_faces > 0) return remesh_once(input, surface, options.base_faces, options);
   // Automatic base: a base too coarse for thin parts (an elephant's tusks, a dragon's claws) leaves them out, or
   // spans them with faces far from the surface. A finer base fixes both, but each doubling doubles the output, so
@@ -468,7 +480,7 @@ RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& outp
   RemeshQuality q;
   const auto [lo, hi] = bounding_box(input);
   q.diagonal = (hi - lo).norm();
-  const Surface in(input, true), out(output);
+  const Surface in(input, false, true), out(output);
   double sum2 = 0;
   std::size_t count = 0;
   // Sample i < #V is vertex i; then two per face: its centroid and the midpoint of its first edge. The surface
@@ -479,6 +491,7 @@ RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& outp
     std::array<double, 2> part_worst{0, 0}, part_sum2{0, 0};
     detail::for_two_halves(n, kMinParallel, [&](std::size_t first, std::size_t last) {
       const int part = first == 0 ? 0 : 1;
+      Index hint = kInvalidIndex;  // consecutive samples are mostly near each other
       for (std::size_t i = first; i < last; ++i) {
         Vec3 p;
         if (i < nv) {
@@ -488,7 +501,8 @@ RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& outp
           const Vec3 &a = from.positions[t[0]], &b = from.positions[t[1]], &c = from.positions[t[2]];
           p = (i - nv) % 2 == 0 ? Vec3((a + b + c) / 3.0) : Vec3((a + b) / 2.0);
         }
-        const Surface::Hit hit = to.closest(p);
+        const Surface::Hit hit = to.closest(p, hint);
+        hint = hit.face;
         const double d = (hit.point - p).norm();
         if (centroid_normals && i >= nv && (i - nv) % 2 == 0) (*centroid_normals)[(i - nv) / 2] = to.normal_at(hit);
         part_worst[part] = std::max(part_worst[part], d);

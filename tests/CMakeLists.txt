@@ -13,7 +13,10 @@ add_executable(rugosa_tests
   test_cli.cpp
   test_cgal_data.cpp
   test_remesh.cpp
+  test_closest_point.cpp
 )
+# test_closest_point.cpp tests an internal header.
+target_include_directories(rugosa_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(rugosa_tests PRIVATE rugosa::rugosa GTest::gtest_main nlohmann_json::nlohmann_json
                       rugosa_warnings)
 add_dependencies(rugosa_tests rugosa_cli)
