@@ -40,6 +40,8 @@ constexpr std::size_t kMinParallel = 1 << 14;  // surface queries: a thread pays
 // A new face must make less than about 84 degrees with the input's normal, not just 90: the children of a face at
 // their edges' midpoints lie in its plane, and their nearest input normals differ a little from its own.
 constexpr double kMinCos = 0.1;
+// How many levels below a face its descendants at midpoints are checked (4^3 = 64 points at most per face).
+constexpr int kLookAhead = 1;
 using K = CGAL::Simple_cartesian<double>;
 using Point = K::Point_3;
 using Soup = std::vector<K::Triangle_3>;
@@ -195,19 +197,43 @@ bool folds(const std::vector<Vec3>& x, const Triangle& t, const Vec3& reference,
   return n.dot(reference) <= min_cos * n.norm() * reference.norm() || n.squaredNorm() <= min_area2;
 }
 
-// A base face whose plane turns too far from the input's normal, at its centroid or where its corner children
-// would have theirs, passes that on to all its descendants. Flipping one of its edges often removes it.
-bool base_face_folds(const std::vector<Vec3>& x, const Triangle& t, const Surface& surface) {
-  const Vec3 &a = x[t[0]], &b = x[t[1]], &c = x[t[2]];
-  for (const Vec3& p : {Vec3((a + b + c) / 3.0), Vec3((4 * a + b + c) / 6.0), Vec3((a + 4 * b + c) / 6.0),
-                        Vec3((a + b + 4 * c) / 6.0)})
-    if (folds(x, t, surface.normal_at(surface.closest(p)), 0, kMinCos)) return true;
+// The centroids of the 4^depth faces that `depth` rounds of 1-to-4 splitting at edge midpoints make of (a, b, c):
+// where its descendants lie if all their new vertices fall back to midpoints.
+void descendant_centroids(const Vec3& a, const Vec3& b, const Vec3& c, int depth, std::vector<Vec3>& out) {
+  out.clear();
+  auto split = [&](auto&& self, const Vec3& p, const Vec3& q, const Vec3& r, int d) -> void {
+    if (d == 0) {
+      out.push_back((p + q + r) / 3.0);
+      return;
+    }
+    const Vec3 pq = (p + q) / 2.0, qr = (q + r) / 2.0, rp = (r + p) / 2.0;
+    self(self, p, pq, rp, d - 1);
+    self(self, pq, q, qr, d - 1);
+    self(self, rp, qr, r, d - 1);
+    self(self, pq, qr, rp, d - 1);
+  };
+  split(split, a, b, c, depth);
+}
+
+// A base face whose plane turns too far from the input's normal where its descendants at midpoints would lie
+// (kLookAhead levels down) passes that on to them. Flipping or splitting one of its edges often removes it.
+bool base_face_folds(int levels, const std::vector<Vec3>& x, const Triangle& t, const Surface& surface) {
+  thread_local std::vector<Vec3> points;
+  descendant_centroids(x[t[0]], x[t[1]], x[t[2]], std::min(levels, kLookAhead), points);
+  Index hint = kInvalidIndex;
+  for (const Vec3& p : points) {
+    const Surface::Hit hit = surface.closest(p, hint);
+    if (folds(x, t, surface.normal_at(hit), 0, kMinCos)) return true;
+    hint = hit.face;
+  }
   return false;
 }
 
-// Flips edges of folding base faces where both new faces pass, no edge is doubled and the genus is kept (a flip
-// never changes it). Linear passes; a few suffice.
-void flip_folding_base_edges(TriangleMesh& base, const Surface& surface) {
+// Repairs folding base faces: flips one of their edges where both new faces pass (a flip keeps the genus and the
+// manifold; the new edge must not exist yet), else splits their longest edge at the surface point nearest its
+// midpoint, which refines the base where a thin part needs it. A few linear passes; splits add at most an eighth
+// of the faces.
+void repair_folding_base_faces(TriangleMesh& base, const Surface& surface, int levels) {
   auto key = [](Index a, Index b) { return (std::uint64_t{a} << 32) | b; };
   std::unordered_map<std::uint64_t, Index> half;  // directed edge a -> b to its face
   auto insert = [&](Index f) {
@@ -218,32 +244,85 @@ void flip_folding_base_edges(TriangleMesh& base, const Surface& surface) {
     const Triangle& t = base.triangles[f];
     for (int k = 0; k < 3; ++k) half.erase(key(t[k], t[(k + 1) % 3]));
   };
+  auto replace = [&](Index f, const Triangle& t) {
+    erase(f);
+    base.triangles[f] = t;
+    insert(f);
+  };
+  auto add = [&](const Triangle& t) {
+    base.triangles.push_back(t);
+    insert(base.num_faces() - 1);
+  };
+  auto third = [](const Triangle& u, Index a, Index b) {
+    for (Index v : u)
+      if (v != a && v != b) return v;
+    return u[0];
+  };
   for (Index f = 0; f < base.num_faces(); ++f) insert(f);
+  std::size_t splits_left = base.num_faces() / 8;
   for (int pass = 0; pass < 8; ++pass) {
     bool changed = false;
     for (Index f = 0; f < base.num_faces(); ++f) {
-      if (!base_face_folds(base.positions, base.triangles[f], surface)) continue;
-      for (int k = 0; k < 3; ++k) {
+      if (!base_face_folds(levels, base.positions, base.triangles[f], surface)) continue;
+      bool flipped = false;
+      for (int k = 0; k < 3 && !flipped; ++k) {
         const Triangle t = base.triangles[f];
         const Index a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
         const auto other = half.find(key(b, a));
         if (other == half.end()) continue;  // a boundary edge
         const Index g = other->second;
-        const Triangle& u = base.triangles[g];
-        Index d = u[0] == a || u[0] == b ? (u[1] == a || u[1] == b ? u[2] : u[1]) : u[0];
+        const Index d = third(base.triangles[g], a, b);
         if (d == c || half.count(key(c, d)) || half.count(key(d, c))) continue;  // the new edge exists already
         const Triangle f_new{a, d, c}, g_new{d, b, c};
-        if (base_face_folds(base.positions, f_new, surface) || base_face_folds(base.positions, g_new, surface))
+        if (base_face_folds(levels, base.positions, f_new, surface) || base_face_folds(levels, base.positions, g_new, surface))
           continue;
-        erase(f);
+        erase(f);  // both before inserting: the two faces swap the directed edges a -> d and b -> c
         erase(g);
         base.triangles[f] = f_new;
         base.triangles[g] = g_new;
         insert(f);
         insert(g);
-        changed = true;
-        break;
+        flipped = changed = true;
       }
+      if (flipped || splits_left == 0) continue;
+      // Split the longest edge (a, b) of f = (a, b, c) and of its other face g = (b, a, d), if any.
+      const Triangle t = base.triangles[f];
+      int k = 0;
+      for (int i = 1; i < 3; ++i)
+        if ((base.positions[t[(i + 1) % 3]] - base.positions[t[i]]).squaredNorm() >
+            (base.positions[t[(k + 1) % 3]] - base.positions[t[k]]).squaredNorm())
+          k = i;
+      const Index a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
+      const auto other = half.find(key(b, a));
+      const Index g = other != half.end() ? other->second : kInvalidIndex;
+      const Index d = g != kInvalidIndex ? third(base.triangles[g], a, b) : kInvalidIndex;
+      const Index m = base.num_vertices();
+      // Kept only if fewer of the faces fold than before: at the surface point nearest the midpoint, or else at
+      // the midpoint (the nearest surface point can lie across a thin part).
+      const int before = 1 + (g != kInvalidIndex && base_face_folds(levels, base.positions, base.triangles[g], surface));
+      auto folding_after = [&] {
+        int n = base_face_folds(levels, base.positions, {a, m, c}, surface) + base_face_folds(levels, base.positions, {m, b, c}, surface);
+        if (g != kInvalidIndex)
+          n += base_face_folds(levels, base.positions, {b, m, d}, surface) + base_face_folds(levels, base.positions, {m, a, d}, surface);
+        return n;
+      };
+      const Vec3 mid = (base.positions[a] + base.positions[b]) / 2.0;
+      base.positions.push_back(surface.closest(mid).point);
+      if (folding_after() >= before) {
+        base.positions.back() = mid;
+        if (folding_after() >= before) {
+          base.positions.pop_back();
+          continue;
+        }
+      }
+      if (g != kInvalidIndex) {
+        replace(g, {b, m, d});
+        add({m, a, d});
+      }
+      replace(f, {a, m, c});
+      add({m, b, c});
+      --splits_left;
+      changed = true;
     }
     if (!changed) break;
   }
@@ -280,7 +359,7 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
       if (!changed) break;
     }
   }
-  flip_folding_base_edges(r.base, surface);
+  repair_folding_base_faces(r.base, surface, options.levels);
 
   TriangleMesh current = r.base;
   const LiftingOptions prediction{.predict = Prediction::Zorin};
@@ -322,24 +401,24 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
     const double min_area2 = 1e-24 * mean_area2 / std::max<std::size_t>(1, fine.size());
     // A face folds when it turns more than about 84 degrees (kMinCos) from the input's normal at the point nearest
     // its centroid (the quality report counts it as flipped beyond 90), or has no area.
-    // Below the finest level a face is also checked at the centroids its corner children would have at their
-    // edges' midpoints, where they lie in its plane (the last placement its children can fall back to).
-    const bool look_ahead = level + 1 < options.levels;
-    const int samples = look_ahead ? 4 : 1;
+    // Below the finest level a face is checked at the centroids its descendants would have at their edges'
+    // midpoints, where they lie in its plane (the last placement they can fall back to), up to kLookAhead levels.
+    const int depth = std::min(options.levels - 1 - level, kLookAhead);
+    const std::size_t samples = std::size_t{1} << (2 * depth);
     std::vector<Vec3> reference(samples * fine.size());
     auto refresh = [&](Index f, Index hint = kInvalidIndex) {
+      thread_local std::vector<Vec3> points;
       const Triangle& t = fine[f];
-      const Vec3 &a = x[t[0]], &b = x[t[1]], &c = x[t[2]];
-      const Surface::Hit centre = surface.closest((a + b + c) / 3.0, hint);
-      reference[samples * f] = surface.normal_at(centre);
-      if (samples == 1) return centre.face;
-      reference[samples * f + 1] = surface.normal_at(surface.closest((4 * a + b + c) / 6.0, centre.face));
-      reference[samples * f + 2] = surface.normal_at(surface.closest((a + 4 * b + c) / 6.0, centre.face));
-      reference[samples * f + 3] = surface.normal_at(surface.closest((a + b + 4 * c) / 6.0, centre.face));
-      return centre.face;
+      descendant_centroids(x[t[0]], x[t[1]], x[t[2]], depth, points);
+      for (std::size_t k = 0; k < samples; ++k) {
+        const Surface::Hit hit = surface.closest(points[k], hint);
+        reference[samples * f + k] = surface.normal_at(hit);
+        hint = hit.face;
+      }
+      return hint;
     };
     auto face_folds = [&](Index f) {
-      for (int k = 0; k < samples; ++k)
+      for (std::size_t k = 0; k < samples; ++k)
         if (folds(x, fine[f], reference[samples * f + k], min_area2, kMinCos)) return true;
       return false;
     };
@@ -421,6 +500,46 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
         }
         x[v] = before;
         for (Index g : around) refresh(g);
+      }
+    }
+    // At the finest level nothing descends from a face any more, and any vertex may move (the hierarchy is in the
+    // connectivity): a vertex of a face that still folds goes to the surface point nearest its neighbours'
+    // centroid, or to that centroid, where fewer of its faces fold there. Boundary vertices stay.
+    if (level + 1 == options.levels) {
+      for (int pass = 0; pass < 8; ++pass) {
+        std::vector<Index> stuck;
+        for (Index f = 0; f < fine.size(); ++f)
+          if (face_folds(f)) stuck.insert(stuck.end(), fine[f].begin(), fine[f].end());
+        std::sort(stuck.begin(), stuck.end());
+        stuck.erase(std::unique(stuck.begin(), stuck.end()), stuck.end());
+        bool changed = false;
+        for (Index v : stuck) {
+          if (on_boundary(v)) continue;
+          faces_around(v);
+          auto folding = [&] {
+            return std::count_if(around.begin(), around.end(), [&](Index g) { return face_folds(g); });
+          };
+          const auto before_count = folding();
+          if (before_count == 0) continue;
+          const Vec3 before = x[v];
+          Vec3 c = Vec3::Zero();
+          const auto star = fine_topo.edges_of(v);
+          for (Index e : star) c += x[fine_topo.other_vertex(e, v)];
+          c /= static_cast<double>(star.size());
+          bool better = false;
+          for (const Vec3& candidate : {surface.closest(c).point, c}) {  // on the surface first
+            x[v] = candidate;
+            for (Index g : around) refresh(g);
+            if ((better = folding() < before_count)) break;
+          }
+          if (better) {
+            changed = true;
+            continue;
+          }
+          x[v] = before;
+          for (Index g : around) refresh(g);
+        }
+        if (!changed) break;
       }
     }
     for (const Placement p : placement) {

@@ -10,6 +10,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <string>
 #include <gtest/gtest.h>
 
 using namespace rugosa;
@@ -88,7 +89,9 @@ TEST(Remesh, CgalDemoMeshesKeepTopologyAndStayClose) {
   };
   // ChineseDragon-10kv has two boundary loops; elephant has genus 3. Both need the automatic base to grow (their
   // thin parts); 3 levels keep the test short and give the same maximum as 4 (docs/benchmarks.md).
-  for (const Case c : {Case{"elephant.off", 3, 0}, Case{"ChineseDragon-10kv.off", 3, 0}, Case{"bunny00.off", 4, 1200}}) {
+  // On armadillo the base repair flips and splits edges (which must keep the surface closed).
+  for (const Case c : {Case{"elephant.off", 3, 0}, Case{"ChineseDragon-10kv.off", 3, 0}, Case{"bunny00.off", 4, 1200},
+                       Case{"armadillo.off", 3, 3248}}) {
     SCOPED_TRACE(c.name);
     const TriangleMesh input = read_mesh(demo_mesh(c.name)).mesh;
     const RemeshResult r = remesh(input, {.levels = c.levels, .base_faces = c.base_faces});
@@ -98,9 +101,10 @@ TEST(Remesh, CgalDemoMeshesKeepTopologyAndStayClose) {
     // The issue's targets, which the automatic base pursues; a given (here small) base is kept as it is.
     EXPECT_LE(r.quality.max_percent, c.base_faces == 0 ? 0.5 : 1.0);
     EXPECT_LT(r.quality.rms_percent, 0.1);
-    // The issue asks for no flipped or degenerate face; what is reached today (docs/benchmarks.md) is at most
-    // 1 in 10,000 flipped (the children of a base face that spans a thin part, where every placement folds).
-    EXPECT_LE(r.quality.flipped_faces, r.mesh.num_faces() / 10000);
+    // The issue asks for no flipped or degenerate face. Elephant and bunny00 have none; the dragon has a few
+    // (6 of 319,488 today, docs/benchmarks.md): strips over its thinnest parts, nearer the other side.
+    if (std::string(c.name) == "ChineseDragon-10kv.off") EXPECT_LE(r.quality.flipped_faces, r.mesh.num_faces() / 20000);
+    else EXPECT_EQ(r.quality.flipped_faces, 0u);
     EXPECT_EQ(r.quality.degenerate_faces, 0u);
     if (c.base_faces == 0) {
       EXPECT_GT(r.attempts, 1) << "the first base (faces / 16) is too coarse for this mesh";
