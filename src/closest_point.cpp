@@ -66,7 +66,8 @@ ClosestPointTree::ClosestPointTree(const TriangleMesh& mesh) {
   build(order, centroids);
   for (const std::uint32_t f : order) {
     const Triangle& t = mesh.triangles[f];
-    triangles_.push_back({mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]});
+    const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
+    triangles_.push_back({a, b, c, (b - a).cross(c - a)});
     faces_.push_back(f);
   }
   leaf_order_.resize(nf);
@@ -127,6 +128,15 @@ void ClosestPointTree::build(std::vector<std::uint32_t>& order, const std::vecto
 }
 
 ClosestPointTree::Result ClosestPointTree::closest(const Vec3& p, Index hint) const {
+  return search<false>(p, Vec3::Zero(), hint);
+}
+
+ClosestPointTree::Result ClosestPointTree::closest_facing(const Vec3& p, const Vec3& facing, Index hint) const {
+  return search<true>(p, facing, hint);
+}
+
+template <bool kFacing>
+ClosestPointTree::Result ClosestPointTree::search(const Vec3& p, const Vec3& facing, Index hint) const {
   auto box_distance2 = [&](const Node& n) {
     double d2 = 0;
     for (int k = 0; k < 3; ++k) {
@@ -136,9 +146,9 @@ ClosestPointTree::Result ClosestPointTree::closest(const Vec3& p, Index hint) co
     }
     return d2;
   };
-  Result best;
-  best.squared_distance = std::numeric_limits<double>::infinity();
-  if (hint < leaf_order_.size()) {  // an upper bound that prunes most boxes at once
+  Result best{p, kInvalidIndex, std::numeric_limits<double>::infinity()};
+  if (hint < leaf_order_.size() && (!kFacing || triangles_[leaf_order_[hint]].normal.dot(facing) > 0)) {
+    // an upper bound that prunes most boxes at once
     const Corners& t = triangles_[leaf_order_[hint]];
     best.point = closest_on_triangle(p, t.a, t.b, t.c);
     best.face = hint;
@@ -154,6 +164,7 @@ ClosestPointTree::Result ClosestPointTree::closest(const Vec3& p, Index hint) co
     if (n.count > 0) {
       for (std::uint32_t j = n.first; j < n.first + n.count; ++j) {
         const Corners& t = triangles_[j];
+        if (kFacing && !(t.normal.dot(facing) > 0)) continue;
         const Vec3 q = closest_on_triangle(p, t.a, t.b, t.c);
         const double e2 = (q - p).squaredNorm();
         if (e2 < best.squared_distance) best = {q, faces_[j], e2};

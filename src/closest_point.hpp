@@ -27,6 +27,9 @@ class ClosestPointTree {
   };
   /// Thread-safe (const). `hint`: a face likely near p (say, the previous query's), which only speeds it up.
   Result closest(const Vec3& p, Index hint = kInvalidIndex) const;
+  /// The same among the faces whose normal makes less than 90 degrees with `facing` (on a thin part, the side
+  /// that faces that way). face is kInvalidIndex when no face does.
+  Result closest_facing(const Vec3& p, const Vec3& facing, Index hint = kInvalidIndex) const;
 
  private:
   struct Node {
@@ -36,7 +39,10 @@ class ClosestPointTree {
   };
   struct Corners {
     Vec3 a, b, c;
+    Vec3 normal;  // (b - a) x (c - a), not normalised
   };
+  template <bool kFacing>
+  Result search(const Vec3& p, const Vec3& facing, Index hint) const;
   void build(std::vector<std::uint32_t>& order, const std::vector<Vec3>& centroids);
   std::vector<Node> nodes_;
   std::vector<Corners> triangles_;  // in leaf order

@@ -77,6 +77,14 @@ class Surface {
     const detail::ClosestPointTree::Result r = nearest_.closest(p, hint);
     return {r.point, r.face};
   }
+  // The closest point among the faces that face the way of `facing` (so that a thin part's far side is not
+  // taken), or the closest point when none does or facing is zero.
+  Hit closest_facing(const Vec3& p, const Vec3& facing, Index hint = kInvalidIndex) const {
+    const Hit any = closest(p, hint);
+    if (!(face_normal(mesh_, any.face).dot(facing) < 0)) return any;  // the usual case: no second search
+    const detail::ClosestPointTree::Result r = nearest_.closest_facing(p, facing, any.face);
+    return r.face != kInvalidIndex ? Hit{r.point, r.face} : any;
+  }
 
   // The nearest crossing of the line p + t n, |t| <= reach, where the surface faces the same way as n.
   std::optional<Vec3> along(const Vec3& p, const Vec3& n, double reach) const {
@@ -307,7 +315,9 @@ void repair_folding_base_faces(TriangleMesh& base, const Surface& surface, int l
         return n;
       };
       const Vec3 mid = (base.positions[a] + base.positions[b]) / 2.0;
-      base.positions.push_back(surface.closest(mid).point);
+      Vec3 facing = raw_normal(base.positions, t);
+      if (g != kInvalidIndex) facing += raw_normal(base.positions, base.triangles[g]);
+      base.positions.push_back(surface.closest_facing(mid, facing).point);
       if (folding_after() >= before) {
         base.positions.back() = mid;
         if (folding_after() >= before) {
@@ -349,7 +359,10 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
     const std::vector<Vec3> before = x;
     std::vector<Vec3> reference(r.base.num_faces());
     for (Index f = 0; f < r.base.num_faces(); ++f) reference[f] = raw_normal(before, r.base.triangles[f]);
-    for (Vec3& p : x) p = surface.closest(p).point;
+    std::vector<Vec3> vertex_normals(x.size(), Vec3::Zero());
+    for (Index f = 0; f < r.base.num_faces(); ++f)
+      for (Index v : r.base.triangles[f]) vertex_normals[v] += reference[f];
+    for (Index v = 0; v < x.size(); ++v) x[v] = surface.closest_facing(x[v], vertex_normals[v]).point;
     for (int pass = 0; pass < 4; ++pass) {
       bool changed = false;
       for (Index f = 0; f < r.base.num_faces(); ++f)
@@ -379,7 +392,7 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
     // Each new vertex along the normal of its edge (the mean of its two faces' normals in M^level), else at the
     // closest point.
     const MeshTopology topo = build_topology(current.triangles, nv);
-    std::vector<Vec3> closest(edges.size());
+    std::vector<Vec3> closest(edges.size()), edge_normal(edges.size());
     std::vector<Placement> placement(edges.size(), Placement::AlongNormal);
     detail::for_two_halves(edges.size(), kMinParallel, [&](std::size_t first, std::size_t last) {
       Index hint = kInvalidIndex;  // consecutive edges are mostly near each other
@@ -388,7 +401,8 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
         for (Index f : topo.edge_faces[e])
           if (f != kInvalidIndex) n += raw_normal(current.positions, current.triangles[f]).normalized();
         const Vec3 p = predicted[nv + e];
-        const Surface::Hit near = surface.closest(p, hint);
+        edge_normal[e] = n;
+        const Surface::Hit near = surface.closest_facing(p, n, hint);
         hint = near.face;
         closest[e] = near.point;
         const auto hit = n.squaredNorm() > 0 ? surface.along(p, n.normalized(), reach) : std::nullopt;
@@ -457,7 +471,7 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
               Vec3 c = Vec3::Zero();
               const auto star = fine_topo.edges_of(v);
               for (Index s : star) c += x[fine_topo.other_vertex(s, v)];
-              x[v] = closest[e] = surface.closest(c / static_cast<double>(star.size())).point;
+              x[v] = closest[e] = surface.closest_facing(c / static_cast<double>(star.size()), edge_normal[e]).point;
               break;
             }
             case Placement::Quarter: x[v] = 0.75 * closest[e] + 0.25 * predicted[v]; break;
@@ -526,8 +540,10 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
           const auto star = fine_topo.edges_of(v);
           for (Index e : star) c += x[fine_topo.other_vertex(e, v)];
           c /= static_cast<double>(star.size());
+          Vec3 facing = Vec3::Zero();  // the input's normals where v's faces are
+          for (Index g : around) facing += reference[samples * g];
           bool better = false;
-          for (const Vec3& candidate : {surface.closest(c).point, c}) {  // on the surface first
+          for (const Vec3& candidate : {surface.closest_facing(c, facing).point, c}) {  // on the surface first
             x[v] = candidate;
             for (Index g : around) refresh(g);
             if ((better = folding() < before_count)) break;

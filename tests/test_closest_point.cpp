@@ -48,6 +48,17 @@ TEST(ClosestPointTree, MatchesBruteForceWithAndWithoutHints) {
       EXPECT_EQ(tree.closest(p, previous).squared_distance, best);  // a far hint changes nothing but speed
       EXPECT_EQ(tree.closest(p, r.face).squared_distance, best);
       previous = r.face;
+      // Among the faces facing one way only (on the sphere, about half of them).
+      const Vec3 facing = Vec3(u(rng), u(rng), u(rng)) - Vec3::Constant(0.5);
+      double best_facing = std::numeric_limits<double>::infinity();
+      for (const Triangle& g : mesh.triangles) {
+        const Vec3 &a = mesh.positions[g[0]], &b = mesh.positions[g[1]], &c = mesh.positions[g[2]];
+        if (!((b - a).cross(c - a).dot(facing) > 0)) continue;
+        best_facing = std::min(best_facing, (closest_on_triangle(p, a, b, c) - p).squaredNorm());
+      }
+      const auto rf = tree.closest_facing(p, facing, r.face);
+      ASSERT_EQ(rf.squared_distance, best_facing);
+      EXPECT_GE(rf.squared_distance, best);
     }
   }
 }
@@ -57,4 +68,6 @@ TEST(ClosestPointTree, OneFace) {
   const auto r = tree.closest(Vec3(0.2, 0.2, 1));
   EXPECT_EQ(r.face, 0u);
   EXPECT_DOUBLE_EQ(r.squared_distance, 1.0);
+  EXPECT_EQ(tree.closest_facing(Vec3(0.2, 0.2, 1), Vec3(0, 0, 1)).face, 0u);
+  EXPECT_EQ(tree.closest_facing(Vec3(0.2, 0.2, 1), Vec3(0, 0, -1)).face, kInvalidIndex);  // faces up only
 }

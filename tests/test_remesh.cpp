@@ -102,7 +102,7 @@ TEST(Remesh, CgalDemoMeshesKeepTopologyAndStayClose) {
     EXPECT_LE(r.quality.max_percent, c.base_faces == 0 ? 0.5 : 1.0);
     EXPECT_LT(r.quality.rms_percent, 0.1);
     // The issue asks for no flipped or degenerate face. Elephant and bunny00 have none; the dragon has a few
-    // (6 of 319,488 today, docs/benchmarks.md): strips over its thinnest parts, nearer the other side.
+    // (a few in 319,488 today, docs/benchmarks.md): strips over its thinnest parts, nearer the other side.
     if (std::string(c.name) == "ChineseDragon-10kv.off") EXPECT_LE(r.quality.flipped_faces, r.mesh.num_faces() / 20000);
     else EXPECT_EQ(r.quality.flipped_faces, 0u);
     EXPECT_EQ(r.quality.degenerate_faces, 0u);
