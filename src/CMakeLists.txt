@@ -15,6 +15,8 @@ add_library(rugosa
   compare.cpp
   remesh.cpp
   closest_point.cpp
+  remesh_surface.cpp
+  remesh_levels.cpp
   examples.cpp
   io/io.cpp
   io/read_off.cpp

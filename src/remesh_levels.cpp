@@ -1,0 +1,226 @@
+// One round of semi-regular remeshing: 1-to-4 splitting with the new vertices on the input surface.
+//   Guskov, Vidimce, Sweldens & Schroeder, "Normal meshes", SIGGRAPH 2000 (new vertices found along the normal
+//     from a subdivision prediction, with the closest point as a fallback);
+//   Zorin, Schroeder & Sweldens, "Interpolating subdivision for meshes with arbitrary topology", SIGGRAPH 1996
+//     (the prediction, rugosa's Prediction::Zorin).
+// The step-back order, the 84-degree margin, the look-ahead and the final untangling are rugosa's; why is in
+// docs/design.md.
+
+#include "parallel.hpp"
+#include "remesh_internal.hpp"
+
+#include <rugosa/hierarchy.hpp>
+#include <rugosa/lifting.hpp>
+#include <rugosa/roughness.hpp>
+#include <rugosa/topology.hpp>
+
+#include <algorithm>
+
+namespace rugosa::detail {
+namespace {
+
+// Where a new vertex goes, from the most faithful to the safest (RemeshResult counts them).
+enum class Placement : int { AlongNormal, Closest, Relaxed, Quarter, Half, Prediction, Midpoint };
+
+}  // namespace
+
+void refine_level(TriangleMesh& current, const Surface& surface, int level, const RemeshOptions& options,
+                  RemeshResult& r) {
+  const LiftingOptions prediction{.predict = Prediction::Zorin};
+  const SubdivisionHierarchy h = hierarchy_from_base(current.triangles, current.num_vertices(), 1);
+  const LiftingTransform transform(h, prediction);
+  WaveletDecomposition d;
+  d.base = current.positions;
+  d.coefficients = {std::vector<Vec3>(h.levels[0].edges.size(), Vec3::Zero())};
+  std::vector<Vec3> x = transform.synthesize(d);
+  const std::vector<Vec3> predicted = x;
+  const Index nv = current.num_vertices();
+  const auto& edges = h.levels[0].edges;
+  const auto& fine = h.levels[1].triangles;
+  const double reach = 0.5 * mean_half_edge_length(current);
+
+  // Each new vertex along the normal of its edge (the mean of its two faces' normals in M^level), else at the
+  // closest point.
+  const MeshTopology topo = build_topology(current.triangles, nv);
+  std::vector<Vec3> closest(edges.size()), edge_normal(edges.size());
+  std::vector<Placement> placement(edges.size(), Placement::AlongNormal);
+  detail::for_two_halves(edges.size(), kMinParallel, [&](std::size_t first, std::size_t last) {
+    Index hint = kInvalidIndex;  // consecutive edges are mostly near each other
+    for (std::size_t e = first; e < last; ++e) {
+      Vec3 n = Vec3::Zero();
+      for (Index f : topo.edge_faces[e])
+        if (f != kInvalidIndex) n += raw_normal(current.positions, current.triangles[f]).normalized();
+      const Vec3 p = predicted[nv + e];
+      edge_normal[e] = n;
+      const Surface::Hit near = surface.closest_facing(p, n, hint);
+      hint = near.face;
+      closest[e] = near.point;
+      const auto hit = n.squaredNorm() > 0 ? surface.along(p, n.normalized(), reach) : std::nullopt;
+      x[nv + e] = hit ? *hit : closest[e];
+      placement[e] = hit ? Placement::AlongNormal : Placement::Closest;
+    }
+  });
+  double mean_area2 = 0;
+  for (const Triangle& t : fine) mean_area2 += raw_normal(predicted, t).squaredNorm();
+  const double min_area2 = 1e-24 * mean_area2 / std::max<std::size_t>(1, fine.size());
+  // A face folds when it turns more than about 84 degrees (kMinCos) from the input's normal at the point nearest
+  // its centroid (the quality report counts it as flipped beyond 90), or has no area.
+  // Below the finest level a face is checked at the centroids its descendants would have at their edges'
+  // midpoints, where they lie in its plane (the last placement they can fall back to), up to kLookAhead levels.
+  const int depth = std::min(options.levels - 1 - level, kLookAhead);
+  const std::size_t samples = std::size_t{1} << (2 * depth);
+  std::vector<Vec3> reference(samples * fine.size());
+  auto refresh = [&](Index f, Index hint = kInvalidIndex) {
+    thread_local std::vector<Vec3> points;
+    const Triangle& t = fine[f];
+    descendant_centroids(x[t[0]], x[t[1]], x[t[2]], depth, points);
+    for (std::size_t k = 0; k < samples; ++k) {
+      const Surface::Hit hit = surface.closest(points[k], hint);
+      reference[samples * f + k] = surface.normal_at(hit);
+      hint = hit.face;
+    }
+    return hint;
+  };
+  auto face_folds = [&](Index f) {
+    for (std::size_t k = 0; k < samples; ++k)
+      if (folds(x, fine[f], reference[samples * f + k], min_area2, kMinCos)) return true;
+    return false;
+  };
+  detail::for_two_halves(fine.size(), kMinParallel, [&](std::size_t first, std::size_t last) {
+    Index hint = kInvalidIndex;  // siblings are neighbours
+    for (std::size_t f = first; f < last; ++f) hint = refresh(static_cast<Index>(f), hint);
+  });
+  std::vector<Index> work;
+  for (Index f = 0; f < fine.size(); ++f)
+    if (face_folds(f)) work.push_back(f);
+  // The new vertices of a folding face step back, one placement per round, until no face folds: to the closest
+  // point, to the surface point nearest their neighbours' centroid (boundary vertices skip this), a quarter and
+  // half the way from there to the prediction, the prediction, and their edge's midpoint. A face whose new
+  // vertices are all at midpoints lies in its parent's plane, so it folds only where its parent does. Each
+  // vertex steps back at most six times.
+  const MeshTopology fine_topo = build_topology(fine, static_cast<Index>(x.size()));
+  auto on_boundary = [&](Index v) {
+    const auto star = fine_topo.edges_of(v);
+    return std::any_of(star.begin(), star.end(), [&](Index e) { return fine_topo.is_boundary_edge(e); });
+  };
+  std::vector<int> moved_in(edges.size(), -1);
+  std::vector<Index> moved;
+  for (int round = 0; !work.empty(); ++round) {
+    moved.clear();
+    for (Index f : work) {
+      if (!face_folds(f)) continue;
+      for (Index v : fine[f]) {
+        const Index e = v - nv;
+        if (v < nv || placement[e] == Placement::Midpoint || moved_in[e] == round) continue;
+        moved_in[e] = round;
+        placement[e] = static_cast<Placement>(static_cast<int>(placement[e]) + 1);
+        if (placement[e] == Placement::Relaxed && on_boundary(v)) placement[e] = Placement::Quarter;
+        switch (placement[e]) {
+          case Placement::Closest: x[v] = closest[e]; break;
+          case Placement::Relaxed: {
+            Vec3 c = Vec3::Zero();
+            const auto star = fine_topo.edges_of(v);
+            for (Index s : star) c += x[fine_topo.other_vertex(s, v)];
+            x[v] = closest[e] = surface.closest_facing(c / static_cast<double>(star.size()), edge_normal[e]).point;
+            break;
+          }
+          case Placement::Quarter: x[v] = 0.75 * closest[e] + 0.25 * predicted[v]; break;
+          case Placement::Half: x[v] = 0.5 * closest[e] + 0.5 * predicted[v]; break;
+          case Placement::Prediction: x[v] = predicted[v]; break;
+          default: x[v] = (x[edges[e][0]] + x[edges[e][1]]) / 2.0; break;
+        }
+        moved.push_back(v);
+      }
+    }
+    work.clear();
+    for (Index v : moved)
+      for (Index s : fine_topo.edges_of(v))
+        for (Index g : fine_topo.edge_faces[s])
+          if (g != kInvalidIndex) work.push_back(g);
+    std::sort(work.begin(), work.end());
+    work.erase(std::unique(work.begin(), work.end()), work.end());
+    for (Index g : work) refresh(g);
+  }
+  // Neighbours settle after a vertex stepped back, so a surface point that folded then may not any more: each
+  // vertex left off the surface takes its last surface point again where none of its faces folds there.
+  std::vector<Index> around;
+  auto faces_around = [&](Index v) {
+    around.clear();
+    for (Index s : fine_topo.edges_of(v))
+      for (Index g : fine_topo.edge_faces[s])
+        if (g != kInvalidIndex && std::find(around.begin(), around.end(), g) == around.end()) around.push_back(g);
+  };
+  for (int pass = 0; pass < 2; ++pass) {
+    for (Index e = 0; e < edges.size(); ++e) {
+      if (placement[e] < Placement::Quarter) continue;
+      const Index v = nv + e;
+      const Vec3 before = x[v];
+      x[v] = closest[e];
+      faces_around(v);
+      for (Index g : around) refresh(g);
+      if (std::none_of(around.begin(), around.end(), [&](Index g) { return face_folds(g); })) {
+        placement[e] = on_boundary(v) ? Placement::Closest : Placement::Relaxed;
+        continue;
+      }
+      x[v] = before;
+      for (Index g : around) refresh(g);
+    }
+  }
+  // At the finest level nothing descends from a face any more, and any vertex may move (the hierarchy is in the
+  // connectivity): a vertex of a face that still folds goes to the surface point nearest its neighbours'
+  // centroid, or to that centroid, where fewer of its faces fold there. Boundary vertices stay.
+  if (level + 1 == options.levels) {
+    for (int pass = 0; pass < 8; ++pass) {
+      std::vector<Index> stuck;
+      for (Index f = 0; f < fine.size(); ++f)
+        if (face_folds(f)) stuck.insert(stuck.end(), fine[f].begin(), fine[f].end());
+      std::sort(stuck.begin(), stuck.end());
+      stuck.erase(std::unique(stuck.begin(), stuck.end()), stuck.end());
+      bool changed = false;
+      for (Index v : stuck) {
+        if (on_boundary(v)) continue;
+        faces_around(v);
+        auto folding = [&] {
+          return std::count_if(around.begin(), around.end(), [&](Index g) { return face_folds(g); });
+        };
+        const auto before_count = folding();
+        if (before_count == 0) continue;
+        const Vec3 before = x[v];
+        Vec3 c = Vec3::Zero();
+        const auto star = fine_topo.edges_of(v);
+        for (Index e : star) c += x[fine_topo.other_vertex(e, v)];
+        c /= static_cast<double>(star.size());
+        Vec3 facing = Vec3::Zero();  // the input's normals where v's faces are
+        for (Index g : around) facing += reference[samples * g];
+        bool better = false;
+        for (const Vec3& candidate : {surface.closest_facing(c, facing).point, c}) {  // on the surface first
+          x[v] = candidate;
+          for (Index g : around) refresh(g);
+          if ((better = folding() < before_count)) break;
+        }
+        if (better) {
+          changed = true;
+          continue;
+        }
+        x[v] = before;
+        for (Index g : around) refresh(g);
+      }
+      if (!changed) break;
+    }
+  }
+  for (const Placement p : placement) {
+    switch (p) {
+      case Placement::AlongNormal: ++r.along_normal; break;
+      case Placement::Closest: ++r.closest_point; break;
+      case Placement::Relaxed: ++r.relaxed; break;
+      case Placement::Quarter:
+      case Placement::Half:
+      case Placement::Prediction: ++r.kept_prediction; break;
+      case Placement::Midpoint: ++r.midpoint; break;
+    }
+  }
+  current.positions = std::move(x);
+  current.triangles = fine;
+}
+
+}  // namespace rugosa::detail
