@@ -66,7 +66,6 @@ void run_segment(const SegmentSettings& s) {
   if (s.remesh)
     remeshed = remesh_with_progress(file.mesh, s.mesh, {.levels = s.remesh_levels, .base_faces = s.base_faces});
   const TriangleMesh& mesh = remeshed ? remeshed->mesh : file.mesh;
-  const nlohmann::ordered_json remesh_json = remeshed ? remesh_report(file.mesh, *remeshed, s.remesh_levels) : nullptr;
   SegmentOptions o;
   o.lifting.predict = parse_prediction(s.predict);
   o.lifting.update = parse_update(s.update);
@@ -95,6 +94,8 @@ void run_segment(const SegmentSettings& s) {
     throw MeshError(s.mesh + ": " + e.what() + "; rerun with --remesh to segment a semi-regular remeshing of it");
   }
   const int J = seg.hierarchy.depth();
+  // The report's recovered depth is the one segment() found: no second recovery.
+  const nlohmann::ordered_json remesh_json = remeshed ? remesh_report(file.mesh, *remeshed, s.remesh_levels, J) : nullptr;
   int color_level = s.color_level >= 0 ? s.color_level : std::max(0, J - 2);
   bool have_color_level = false;
   for (const auto& L : seg.levels) have_color_level |= L.level == color_level;

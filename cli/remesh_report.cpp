@@ -35,15 +35,16 @@ RemeshResult remesh_with_progress(const TriangleMesh& input, const std::string& 
   }
 }
 
-nlohmann::ordered_json remesh_report(const TriangleMesh& input, const RemeshResult& r, int levels) {
+nlohmann::ordered_json remesh_report(const TriangleMesh& input, const RemeshResult& r, int levels,
+                                     int recovered_levels) {
   const ValidationReport vi = validate(input), vo = validate(r.mesh);
-  const SubdivisionHierarchy h = recover_hierarchy(r.mesh);
+  if (recovered_levels < 0) recovered_levels = recover_hierarchy(r.mesh).depth();
   auto topology = [](const ValidationReport& v) {
     return nlohmann::ordered_json{{"genus", v.genus}, {"components", v.components}, {"boundary_loops", v.boundary_loops}};
   };
   const RemeshQuality& q = r.quality;
   return {{"levels", levels},
-          {"recovered_levels", h.depth()},
+          {"recovered_levels", recovered_levels},
           {"base", {{"vertices", r.base.num_vertices()}, {"faces", r.base.num_faces()}, {"attempts", r.attempts}}},
           {"output", {{"vertices", r.mesh.num_vertices()}, {"faces", r.mesh.num_faces()}}},
           {"hausdorff_percent_of_diagonal",

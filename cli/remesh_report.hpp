@@ -13,7 +13,9 @@ RemeshResult remesh_with_progress(const TriangleMesh& input, const std::string& 
 
 /// The quality report: levels, base and output sizes, Hausdorff distances (% of the bounding-box diagonal),
 /// flipped and degenerate faces, how new vertices were placed, and the topology of input and output.
-nlohmann::ordered_json remesh_report(const TriangleMesh& input, const RemeshResult& result, int levels);
+/// `recovered_levels`: the depth recover_hierarchy() finds in result.mesh, when the caller has it (-1: find it).
+nlohmann::ordered_json remesh_report(const TriangleMesh& input, const RemeshResult& result, int levels,
+                                     int recovered_levels = -1);
 
 /// The report as indented lines for stdout.
 std::string remesh_report_text(const nlohmann::ordered_json& report);
