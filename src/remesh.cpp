@@ -10,6 +10,7 @@
 
 #include <rugosa/errors.hpp>
 #include <rugosa/remesh.hpp>
+#include <rugosa/roughness.hpp>
 #include <rugosa/validation.hpp>
 
 #include <CGAL/Simple_cartesian.h>
@@ -207,10 +208,8 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
     const std::vector<Vec3> before = x;
     std::vector<Vec3> reference(r.base.num_faces());
     for (Index f = 0; f < r.base.num_faces(); ++f) reference[f] = raw_normal(before, r.base.triangles[f]);
-    std::vector<Vec3> vertex_normals(x.size(), Vec3::Zero());
-    for (Index f = 0; f < r.base.num_faces(); ++f)
-      for (Index v : r.base.triangles[f]) vertex_normals[v] += reference[f];
-    for (Index v = 0; v < x.size(); ++v) x[v] = surface.closest_facing(x[v], vertex_normals[v]).point;
+    const std::vector<Vec3> facing = vertex_normals(r.base);
+    for (Index v = 0; v < x.size(); ++v) x[v] = surface.closest_facing(x[v], facing[v]).point;
     for (int pass = 0; pass < 4; ++pass) {
       bool changed = false;
       for (Index f = 0; f < r.base.num_faces(); ++f)

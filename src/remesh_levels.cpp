@@ -103,6 +103,19 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
     const auto star = fine_topo.edges_of(v);
     return std::any_of(star.begin(), star.end(), [&](Index e) { return fine_topo.is_boundary_edge(e); });
   };
+  auto neighbour_centroid = [&](Index v) {
+    Vec3 c = Vec3::Zero();
+    const auto star = fine_topo.edges_of(v);
+    for (Index e : star) c += x[fine_topo.other_vertex(e, v)];
+    return Vec3(c / static_cast<double>(star.size()));
+  };
+  std::vector<Index> around;  // the faces around a vertex, filled by faces_around()
+  auto faces_around = [&](Index v) {
+    around.clear();
+    for (Index s : fine_topo.edges_of(v))
+      for (Index g : fine_topo.edge_faces[s])
+        if (g != kInvalidIndex && std::find(around.begin(), around.end(), g) == around.end()) around.push_back(g);
+  };
   std::vector<int> moved_in(edges.size(), -1);
   std::vector<Index> moved;
   for (int round = 0; !work.empty(); ++round) {
@@ -117,13 +130,9 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
         if (placement[e] == Placement::Relaxed && on_boundary(v)) placement[e] = Placement::Quarter;
         switch (placement[e]) {
           case Placement::Closest: x[v] = closest[e]; break;
-          case Placement::Relaxed: {
-            Vec3 c = Vec3::Zero();
-            const auto star = fine_topo.edges_of(v);
-            for (Index s : star) c += x[fine_topo.other_vertex(s, v)];
-            x[v] = closest[e] = surface.closest_facing(c / static_cast<double>(star.size()), edge_normal[e]).point;
+          case Placement::Relaxed:
+            x[v] = closest[e] = surface.closest_facing(neighbour_centroid(v), edge_normal[e]).point;
             break;
-          }
           case Placement::Quarter: x[v] = 0.75 * closest[e] + 0.25 * predicted[v]; break;
           case Placement::Half: x[v] = 0.5 * closest[e] + 0.5 * predicted[v]; break;
           case Placement::Prediction: x[v] = predicted[v]; break;
@@ -133,23 +142,16 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
       }
     }
     work.clear();
-    for (Index v : moved)
-      for (Index s : fine_topo.edges_of(v))
-        for (Index g : fine_topo.edge_faces[s])
-          if (g != kInvalidIndex) work.push_back(g);
+    for (Index v : moved) {
+      faces_around(v);
+      work.insert(work.end(), around.begin(), around.end());
+    }
     std::sort(work.begin(), work.end());
     work.erase(std::unique(work.begin(), work.end()), work.end());
     for (Index g : work) refresh(g);
   }
   // Neighbours settle after a vertex stepped back, so a surface point that folded then may not any more: each
   // vertex left off the surface takes its last surface point again where none of its faces folds there.
-  std::vector<Index> around;
-  auto faces_around = [&](Index v) {
-    around.clear();
-    for (Index s : fine_topo.edges_of(v))
-      for (Index g : fine_topo.edge_faces[s])
-        if (g != kInvalidIndex && std::find(around.begin(), around.end(), g) == around.end()) around.push_back(g);
-  };
   for (int pass = 0; pass < 2; ++pass) {
     for (Index e = 0; e < edges.size(); ++e) {
       if (placement[e] < Placement::Quarter) continue;
@@ -186,10 +188,7 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
         const auto before_count = folding();
         if (before_count == 0) continue;
         const Vec3 before = x[v];
-        Vec3 c = Vec3::Zero();
-        const auto star = fine_topo.edges_of(v);
-        for (Index e : star) c += x[fine_topo.other_vertex(e, v)];
-        c /= static_cast<double>(star.size());
+        const Vec3 c = neighbour_centroid(v);
         Vec3 facing = Vec3::Zero();  // the input's normals where v's faces are
         for (Index g : around) facing += reference[samples * g];
         bool better = false;
