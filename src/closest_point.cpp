@@ -42,8 +42,8 @@ Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3
   const double sum = va + vb + vc;
   if (!(sum > 0)) {  // no area: the nearest of the three edges
     std::array<Vec3, 3> q{closest_on_segment(p, a, b), closest_on_segment(p, b, c), closest_on_segment(p, c, a)};
-    return *std::min_element(q.begin(), q.end(),
-                             [&](const Vec3& x, const Vec3& y) { return (x - p).squaredNorm() < (y - p).squaredNorm(); });
+    auto nearer = [&](const Vec3& x, const Vec3& y) { return (x - p).squaredNorm() < (y - p).squaredNorm(); };
+    return *std::min_element(q.begin(), q.end(), nearer);
   }
   return a + ab * (vb / sum) + ac * (vc / sum);
 }

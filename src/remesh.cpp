@@ -115,12 +115,13 @@ void repair_folding_base_faces(TriangleMesh& base, const Surface& surface, int l
       if (v != a && v != b) return v;
     return u[0];
   };
+  auto bad = [&](const Triangle& t) { return base_face_folds(levels, base.positions, t, surface); };
   for (Index f = 0; f < base.num_faces(); ++f) insert(f);
   std::size_t splits_left = base.num_faces() / 8;
   for (int pass = 0; pass < 8; ++pass) {
     bool changed = false;
     for (Index f = 0; f < base.num_faces(); ++f) {
-      if (!base_face_folds(levels, base.positions, base.triangles[f], surface)) continue;
+      if (!bad(base.triangles[f])) continue;
       bool flipped = false;
       for (int k = 0; k < 3 && !flipped; ++k) {
         const Triangle t = base.triangles[f];
@@ -131,8 +132,7 @@ void repair_folding_base_faces(TriangleMesh& base, const Surface& surface, int l
         const Index d = third(base.triangles[g], a, b);
         if (d == c || half.count(key(c, d)) || half.count(key(d, c))) continue;  // the new edge exists already
         const Triangle f_new{a, d, c}, g_new{d, b, c};
-        if (base_face_folds(levels, base.positions, f_new, surface) || base_face_folds(levels, base.positions, g_new, surface))
-          continue;
+        if (bad(f_new) || bad(g_new)) continue;
         erase(f);  // both before inserting: the two faces swap the directed edges a -> d and b -> c
         erase(g);
         base.triangles[f] = f_new;
@@ -156,11 +156,10 @@ void repair_folding_base_faces(TriangleMesh& base, const Surface& surface, int l
       const Index m = base.num_vertices();
       // Kept only if fewer of the faces fold than before: at the surface point nearest the midpoint, or else at
       // the midpoint (the nearest surface point can lie across a thin part).
-      const int before = 1 + (g != kInvalidIndex && base_face_folds(levels, base.positions, base.triangles[g], surface));
+      const int before = 1 + (g != kInvalidIndex && bad(base.triangles[g]));
       auto folding_after = [&] {
-        int n = base_face_folds(levels, base.positions, {a, m, c}, surface) + base_face_folds(levels, base.positions, {m, b, c}, surface);
-        if (g != kInvalidIndex)
-          n += base_face_folds(levels, base.positions, {b, m, d}, surface) + base_face_folds(levels, base.positions, {m, a, d}, surface);
+        int n = bad({a, m, c}) + bad({m, b, c});
+        if (g != kInvalidIndex) n += bad({b, m, d}) + bad({m, a, d});
         return n;
       };
       const Vec3 mid = (base.positions[a] + base.positions[b]) / 2.0;
