@@ -61,15 +61,14 @@ ClosestPointTree::ClosestPointTree(const TriangleMesh& mesh) {
   nodes_.reserve(2 * (nf / kLeafSize + 1));
   nodes_.emplace_back();
   triangles_.reserve(nf);
-  faces_.reserve(nf);
   // Leaves append their triangles in order, so the tree is built depth first.
   build(order, centroids);
   for (const std::uint32_t f : order) {
     const Triangle& t = mesh.triangles[f];
     const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
     triangles_.push_back({a, b, c, (b - a).cross(c - a)});
-    faces_.push_back(f);
   }
+  faces_ = std::move(order);
   leaf_order_.resize(nf);
   for (std::uint32_t j = 0; j < nf; ++j) leaf_order_[faces_[j]] = j;
   // Leaf boxes, then inner boxes from their children (children come after their parent).

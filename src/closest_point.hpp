@@ -30,6 +30,8 @@ class ClosestPointTree {
   /// The same among the faces whose normal makes less than 90 degrees with `facing` (on a thin part, the side
   /// that faces that way). face is kInvalidIndex when no face does.
   Result closest_facing(const Vec3& p, const Vec3& facing, Index hint = kInvalidIndex) const;
+  /// The face's normal (b - a) x (c - a), not normalised, as the tree keeps it.
+  const Vec3& raw_normal(Index face) const { return triangles_[leaf_order_[face]].normal; }
 
  private:
   struct Node {

@@ -49,7 +49,7 @@ Surface::~Surface() = default;
 
 Surface::Hit Surface::closest_facing(const Vec3& p, const Vec3& facing, Index hint) const {
   const Hit any = closest(p, hint);
-  if (!(face_normal(mesh_, any.face).dot(facing) < 0)) return any;  // the usual case: no second search
+  if (!(nearest_.raw_normal(any.face).dot(facing) < 0)) return any;  // the usual case: no second search
   const ClosestPointTree::Result r = nearest_.closest_facing(p, facing, any.face);
   return r.face != kInvalidIndex ? Hit{r.point, r.face} : any;
 }
