@@ -41,7 +41,7 @@ void rugosa_segment(benchmark::State& state) {
   state.counters["faces"] = static_cast<double>(m.num_faces());
   state.counters["peak_MiB"] = static_cast<double>(peak) / (1 << 20);
 }
-BENCHMARK(rugosa_segment)->Arg(6)->Arg(7)->Arg(8)->Arg(9)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(rugosa_segment)->Arg(6)->Arg(7)->Arg(8)->Arg(9)->Unit(benchmark::kMillisecond)->MinWarmUpTime(1.0)->MinTime(2.0);
 
 #ifdef RUGOSA_HAVE_CGAL
 void cgal_sdf_segmentation(benchmark::State& state) {

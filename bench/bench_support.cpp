@@ -39,7 +39,7 @@ void RatioReporter::Finalize() {
 }
 
 int run_with_ratios(int argc, char** argv, std::vector<RatioReporter::Ratio> ratios) {
-  prefer_huge_pages(argv);  // for rugosa and its peers alike: they share the process
+  tune_memory(argv);  // for rugosa and its peers alike: they share the process
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   RatioReporter reporter(std::move(ratios));

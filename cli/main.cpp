@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 
 int main(int argc, char** argv) {
-  rugosa::prefer_huge_pages(argv);
+  rugosa::tune_memory(argv);
   CLI::App app{"rugosa: multiresolution roughness analysis and segmentation of semi-regular triangle meshes"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "rugosa 0.1.0");

@@ -17,6 +17,7 @@
 // surroundings of a batch of centre faces (independent loads that the processor overlaps) before it decides on
 // them one by one. The coarse levels get their twins from the crawl itself: no level's adjacency is built twice.
 
+#include "half_edges.hpp"
 #include "parallel.hpp"
 
 #include <rugosa/errors.hpp>
@@ -36,8 +37,8 @@ namespace {
 // of its edge, with kFlipped set when both run the same way (their faces disagree on orientation), or kNoTwin on a
 // boundary edge.
 constexpr Index kNoTwin = kInvalidIndex;
-constexpr Index kFlipped = Index{1} << 31;
-constexpr Index kMaxFaces = (kFlipped - 1) / 3;  // half-edge ids stay below the flag bit
+constexpr Index kFlipped = detail::kSameWay;
+constexpr Index kMaxFaces = detail::kMaxPairedFaces;  // half-edge ids stay below the flag bit
 
 Index next_half(Index h) { return h % 3 == 2 ? h - 2 : h + 1; }
 Index prev_half(Index h) { return h % 3 == 0 ? h + 2 : h - 1; }
@@ -60,77 +61,23 @@ struct VertexFacts {
   Index valence(Index v) const { return faces[v] + boundary[v]; }
 };
 
-struct KeyedHalfEdge {
-  Index hi;    // larger endpoint; the bucket is the smaller one
-  Index half;  // half-edge id, | kFlipped when it runs from hi to the bucket's vertex
-};
-
 constexpr Index kUnvisited = kInvalidIndex;
 constexpr Index kCorner = kInvalidIndex - 1;
 
-// The input's faces with the twins of their half-edges, and its vertex facts: half-edges are bucketed on their
-// smaller endpoint (a counting sort), each half of the vertex range by its own thread. \throw MeshError on an edge
-// with more than two faces.
+// The input's faces with the twins of their half-edges, and its vertex facts. \throw MeshError on an edge with
+// more than two faces.
 std::vector<Face> input_faces(std::span<const Triangle> tris, Index nv, VertexFacts& facts) {
   const Index nf = static_cast<Index>(tris.size());
   std::vector<Face> faces(nf);
-  const bool parallel = nf >= (Index{1} << 16);
-  detail::run_two_parts(parallel, [&](int part) {
+  detail::run_two_parts(nf >= (Index{1} << 16), [&](int part) {
     for (Index f = part == 0 ? 0 : nf / 2, end = part == 0 ? nf / 2 : nf; f < end; ++f)
       faces[f] = {tris[f], {kNoTwin, kNoTwin, kNoTwin}, kUnvisited};
   });
-  auto twin = [&](Index h) -> Index& { return faces[h / 3].twin[h % 3]; };
   facts.faces.assign(nv, 0);
   facts.boundary.assign(nv, 0);
-  const Index split = parallel ? nv / 2 : nv;
-  std::array<std::array<Index, 2>, 2> bad{{{kInvalidIndex, kInvalidIndex}, {kInvalidIndex, kInvalidIndex}}};
-  detail::run_two_parts(parallel, [&](int part) {
-    const Index lo = part == 0 ? 0 : split, n = (part == 0 ? split : nv) - lo;
-    if (n == 0) return;
-    // Half-edges of the other part go to a dummy slot n instead of a branch: which part a half-edge belongs to is
-    // a coin toss that the branch predictor would lose half the time.
-    std::vector<Index> faces_at(std::size_t{n} + 1, 0), offsets(std::size_t{n} + 2, 0);
-    for (const Triangle& t : tris)
-      for (int k = 0; k < 3; ++k) {
-        const Index v = t[k] - lo, m = std::min(t[k], t[(k + 1) % 3]) - lo;  // unsigned: below lo wraps above n
-        ++faces_at[v < n ? v : n];
-        ++offsets[(m < n ? m : n) + 1];
-      }
-    std::copy(faces_at.begin(), faces_at.end() - 1, facts.faces.begin() + lo);
-    std::partial_sum(offsets.begin(), offsets.end() - 1, offsets.begin());
-    std::vector<KeyedHalfEdge> keys(std::size_t{offsets[n]} + 1);  // the last one takes the other part's writes
-    {
-      std::vector<Index> cursor(offsets.begin(), offsets.end() - 1);
-      for (Index f = 0; f < nf; ++f)
-        for (int k = 0; k < 3; ++k) {
-          const Index a = tris[f][k], b = tris[f][(k + 1) % 3];
-          const Index m = std::min(a, b) - lo;
-          const bool mine = m < n;
-          Index& at = cursor[mine ? m : n];
-          keys[at] = {std::max(a, b), (3 * f + static_cast<Index>(k)) | (a > b ? kFlipped : 0)};
-          at += mine;
-        }
-    }
-    for (Index v = 0; v < n; ++v) {
-      KeyedHalfEdge* first = keys.data() + offsets[v];
-      KeyedHalfEdge* last = keys.data() + offsets[v + 1];
-      for (KeyedHalfEdge* i = first + 1; i < last; ++i)  // buckets hold about 3 entries: insertion sort
-        for (KeyedHalfEdge* j = i; j > first && j->hi < (j - 1)->hi; --j) std::swap(*j, *(j - 1));
-      for (KeyedHalfEdge* run = first; run != last;) {
-        KeyedHalfEdge* end = run + 1;
-        while (end != last && end->hi == run->hi) ++end;
-        if (end - run == 2) {
-          const Index same_way = (run[0].half ^ run[1].half) & kFlipped ? 0 : kFlipped;
-          twin(run[0].half & ~kFlipped) = (run[1].half & ~kFlipped) | same_way;
-          twin(run[1].half & ~kFlipped) = (run[0].half & ~kFlipped) | same_way;
-        } else if (end - run > 2 && bad[part][0] == kInvalidIndex) {
-          bad[part] = {lo + v, run->hi};
-        }
-        run = end;
-      }
-    }
-  });
-  for (const auto& edge : bad)
+  const detail::CrowdedEdges crowded =
+      detail::pair_half_edges(tris, nv, facts.faces, [&](Index h, Index t) { faces[h / 3].twin[h % 3] = t; });
+  for (const auto& edge : crowded)
     if (edge[0] != kInvalidIndex) throw MeshError(fmt::format("edge ({}, {}) has more than two faces", edge[0], edge[1]));
   for (const Face& face : faces)
     for (int k = 0; k < 3; ++k)

@@ -180,11 +180,7 @@ void build_stencil(const LevelGeometry& g, Prediction p, Index e, StencilBuilder
   const Index a0 = t.edges[e][0], a1 = t.edges[e][1];
   const Index f1 = t.edge_faces[e][0], f2 = t.edge_faces[e][1];
   out.clear();
-  if (p == Prediction::Midpoint) {
-    out.add(a0, 0.5);
-    out.add(a1, 0.5);
-    return;
-  }
+  assert(p != Prediction::Midpoint);  // built without adjacency in the LiftingTransform constructor
   const bool interior = f2 != kInvalidIndex;
   if (p == Prediction::Butterfly || !interior || (g.regular(a0) && g.regular(a1))) {
     butterfly(g, a0, a1, f1, f2, out);
@@ -245,23 +241,38 @@ LiftingTransform::LiftingTransform(const SubdivisionHierarchy& h, const LiftingO
   for (int j = 0; j < J; ++j) {
     Level& L = levels_[j];
     const HierarchyLevel& hl = h.levels[j];
-    const LevelGeometry g(hl.triangles, hl.num_vertices);
     L.num_even = hl.num_vertices;
-    L.num_odd = g.topo().num_edges();
-    assert(L.num_odd == hl.edges.size());
-    L.edges = g.topo().edges;
-    L.offsets.assign(1, 0);
-    for (Index e = 0; e < L.num_odd; ++e) {
-      build_stencil(g, options.predict, e, sb);
-      L.vertices.insert(L.vertices.end(), sb.v.begin(), sb.v.end());
-      L.weights.insert(L.weights.end(), sb.w.begin(), sb.w.end());
-      L.offsets.push_back(static_cast<Index>(L.vertices.size()));
+    L.num_odd = static_cast<Index>(hl.edges.size());
+    L.edges = hl.edges;
+    if (options.predict == Prediction::Midpoint) {
+      // Two ends of the edge, one half each: no adjacency needed (the default pipeline's case).
+      L.offsets.resize(std::size_t{L.num_odd} + 1);
+      L.vertices.resize(2 * std::size_t{L.num_odd});
+      L.weights.assign(2 * std::size_t{L.num_odd}, 0.5);
+      for (Index e = 0; e < L.num_odd; ++e) {
+        L.offsets[e] = 2 * e;
+        L.vertices[2 * e] = L.edges[e][0];
+        L.vertices[2 * e + 1] = L.edges[e][1];
+      }
+      L.offsets[L.num_odd] = 2 * L.num_odd;
+    } else {
+      const LevelGeometry g(hl.triangles, hl.num_vertices);
+      assert(g.topo().edges == hl.edges);
+      L.offsets.assign(1, 0);
+      for (Index e = 0; e < L.num_odd; ++e) {
+        build_stencil(g, options.predict, e, sb);
+        L.vertices.insert(L.vertices.end(), sb.v.begin(), sb.v.end());
+        L.weights.insert(L.weights.end(), sb.w.begin(), sb.w.end());
+        L.offsets.push_back(static_cast<Index>(L.vertices.size()));
+      }
     }
     if (options.update == Update::LeastSquares) {
       // 0-disk least squares for hat functions (algorithms.md 2.2): alpha_a = 5/4 (n_b - 1) / (n_a n_b - 1).
+      std::vector<Index> valence(L.num_even, 0);
+      for (const auto& e : L.edges) ++valence[e[0]], ++valence[e[1]];
       L.update.resize(2 * std::size_t{L.num_odd});
       for (Index e = 0; e < L.num_odd; ++e) {
-        const double na = g.valence(L.edges[e][0]), nb = g.valence(L.edges[e][1]);
+        const double na = valence[L.edges[e][0]], nb = valence[L.edges[e][1]];
         L.update[2 * e] = 1.25 * (nb - 1) / (na * nb - 1);
         L.update[2 * e + 1] = 1.25 * (na - 1) / (na * nb - 1);
       }

@@ -1,3 +1,4 @@
+#include "manifold_check.hpp"
 #include "test_helpers.hpp"
 
 #include <rugosa/errors.hpp>
@@ -85,4 +86,80 @@ TEST(Validation, ZeroAreaAndOrientation) {
   const ValidationReport r = validate(flipped);
   EXPECT_EQ(r.inconsistent_orientation_edges, 1u);
   EXPECT_TRUE(r.manifold());  // tolerated
+}
+
+namespace {
+// `a` and `b` side by side; `shared` vertices of b are glued to the same-numbered vertices of a.
+TriangleMesh glued(const TriangleMesh& a, const TriangleMesh& b, Index shared) {
+  TriangleMesh m = a;
+  const Index offset = a.num_vertices() - shared;
+  for (Index v = shared; v < b.num_vertices(); ++v) m.positions.push_back(b.positions[v] + Vec3(3, 0, 0));
+  for (Triangle t : b.triangles) {
+    for (Index& v : t) v = v < shared ? v : v + offset;
+    m.triangles.push_back(t);
+  }
+  return m;
+}
+}  // namespace
+
+// require_manifold() first tries a test on half-edge twins alone (detail::clearly_manifold), and asks validate()
+// only when that test fails. The fast test must say yes exactly for the manifold, consistently oriented meshes, on
+// two threads (a large mesh) or one; require_manifold must agree with validate() on every mesh.
+TEST(Validation, RequireManifoldAgreesWithValidate) {
+  const TriangleMesh sphere = make_example(ExampleShape::Sphere, {.levels = 6}).mesh;  // 81,920 faces
+  std::vector<std::string> names;
+  std::vector<TriangleMesh> meshes;
+  auto add = [&](std::string name, TriangleMesh m) {
+    names.push_back(std::move(name));
+    meshes.push_back(std::move(m));
+  };
+  add("tetrahedron", test::tetrahedron());
+  add("sphere", sphere);
+  add("torus", make_example(ExampleShape::Torus, {.levels = 5}).mesh);
+  add("patch", make_example(ExampleShape::Patch, {.levels = 5}).mesh);
+  add("two tetrahedra on one vertex", glued(test::tetrahedron(), test::tetrahedron(), 1));
+  add("sphere and tetrahedron on one vertex", glued(sphere, test::tetrahedron(), 1));
+  add("two squares on one corner", glued(test::square(), test::square(), 1));
+  add("two tetrahedra on an edge", glued(test::tetrahedron(), test::tetrahedron(), 2));
+  TriangleMesh pillow = test::triangle();
+  pillow.triangles.push_back({0, 2, 1});  // the same face, turned over: every edge is manifold
+  add("pillow", pillow);
+  TriangleMesh doubled = sphere;
+  doubled.triangles.push_back({doubled.triangles[7][0], doubled.triangles[7][2], doubled.triangles[7][1]});
+  add("sphere with a face doubled", doubled);
+  TriangleMesh flipped = sphere;
+  std::swap(flipped.triangles[5][0], flipped.triangles[5][1]);
+  add("sphere with a face flipped", flipped);  // tolerated
+  TriangleMesh isolated = sphere;
+  isolated.positions.push_back({5, 5, 5});
+  add("sphere with an isolated vertex", isolated);  // tolerated
+  TriangleMesh degenerate = sphere;
+  degenerate.triangles[9][1] = degenerate.triangles[9][0];
+  add("sphere with a degenerate face", degenerate);
+  TriangleMesh nan = sphere;
+  nan.positions[3].y() = std::nan("");
+  add("sphere with a NaN", nan);
+  TriangleMesh out_of_range = sphere;
+  out_of_range.triangles[2][2] = sphere.num_vertices();
+  add("sphere with a bad index", out_of_range);
+
+  int rejected = 0;
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    const std::string& name = names[i];
+    const TriangleMesh& m = meshes[i];
+    const ValidationReport r = validate(m);
+    EXPECT_EQ(detail::clearly_manifold(m), r.manifold() && r.inconsistent_orientation_edges == 0) << name;
+    if (r.manifold()) {
+      EXPECT_NO_THROW(require_manifold(m, "m.off")) << name;
+      continue;
+    }
+    ++rejected;
+    try {
+      require_manifold(m, "m.off");
+      ADD_FAILURE() << name << " was let through";
+    } catch (const MeshError& e) {
+      EXPECT_EQ(std::string(e.what()), "m.off: not a manifold triangle mesh: " + r.first_problem) << name;
+    }
+  }
+  EXPECT_EQ(rejected, 9);
 }

@@ -1,0 +1,94 @@
+#pragma once
+// Pairing the half-edges of an indexed triangle mesh, for the passes that need twins but not the full
+// MeshTopology (hierarchy recovery, the manifold check): half-edges are bucketed on their smaller endpoint (a
+// counting sort), each half of the vertex range by its own thread, and each bucket (about 3 entries) is sorted by
+// insertion. Memory: 8 bytes per half-edge while pairing, nothing kept.
+
+#include "parallel.hpp"
+
+#include <rugosa/mesh.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cassert>
+#include <numeric>
+#include <span>
+#include <vector>
+
+namespace rugosa::detail {
+
+/// Set in the half-edge ids given to pair_half_edges' callback when both half-edges run the same way.
+constexpr Index kSameWay = Index{1} << 31;
+/// Meshes up to this many faces keep half-edge ids (3 f + k) below kSameWay.
+constexpr Index kMaxPairedFaces = (kSameWay - 1) / 3;
+
+/// Where pair_half_edges found an edge with more than two half-edges (at most one per half of the vertices).
+using CrowdedEdges = std::array<std::array<Index, 2>, 2>;
+
+/// Half-edge h = 3 f + k runs from tris[f][k] to tris[f][(k + 1) % 3]. Calls pair(h, t) and pair(t, h) for the two
+/// half-edges of every edge that has exactly two, with kSameWay or-ed into the second argument when they run the
+/// same way (their faces disagree on orientation); calls nothing for boundary edges. Counts the corners at every
+/// vertex into corners_at (size nv). Returns the first edge {lo, hi} with more than two half-edges of each half of
+/// the vertex range, or {kInvalidIndex, kInvalidIndex}. `pair` runs on two threads for large meshes: it must only
+/// write the slots of its first argument. \pre every index < nv, tris.size() <= kMaxPairedFaces.
+template <typename Pair>
+CrowdedEdges pair_half_edges(std::span<const Triangle> tris, Index nv, std::span<Index> corners_at, Pair pair) {
+  struct Keyed {
+    Index hi;    // larger endpoint; the bucket is the smaller one
+    Index half;  // half-edge id, | kSameWay when it runs from hi to the bucket's vertex
+  };
+  assert(corners_at.size() == nv && tris.size() <= kMaxPairedFaces);
+  const Index nf = static_cast<Index>(tris.size());
+  const bool parallel = nf >= (Index{1} << 16);
+  const Index split = parallel ? nv / 2 : nv;
+  CrowdedEdges crowded{{{kInvalidIndex, kInvalidIndex}, {kInvalidIndex, kInvalidIndex}}};
+  run_two_parts(parallel, [&](int part) {
+    const Index lo = part == 0 ? 0 : split, n = (part == 0 ? split : nv) - lo;
+    if (n == 0) return;
+    // Half-edges of the other part go to a dummy slot n instead of a branch: which part a half-edge belongs to is
+    // a coin toss that the branch predictor would lose half the time.
+    std::vector<Index> faces_at(std::size_t{n} + 1, 0), offsets(std::size_t{n} + 2, 0);
+    for (const Triangle& t : tris)
+      for (int k = 0; k < 3; ++k) {
+        const Index v = t[k] - lo, m = std::min(t[k], t[(k + 1) % 3]) - lo;  // unsigned: below lo wraps above n
+        ++faces_at[v < n ? v : n];
+        ++offsets[(m < n ? m : n) + 1];
+      }
+    std::copy(faces_at.begin(), faces_at.end() - 1, corners_at.begin() + lo);
+    std::partial_sum(offsets.begin(), offsets.end() - 1, offsets.begin());
+    std::vector<Keyed> keys(std::size_t{offsets[n]} + 1);  // the last one takes the other part's writes
+    {
+      std::vector<Index> cursor(offsets.begin(), offsets.end() - 1);
+      for (Index f = 0; f < nf; ++f)
+        for (int k = 0; k < 3; ++k) {
+          const Index a = tris[f][k], b = tris[f][(k + 1) % 3];
+          const Index m = std::min(a, b) - lo;
+          const bool mine = m < n;
+          Index& at = cursor[mine ? m : n];
+          keys[at] = {std::max(a, b), (3 * f + static_cast<Index>(k)) | (a > b ? kSameWay : 0)};
+          at += mine;
+        }
+    }
+    for (Index v = 0; v < n; ++v) {
+      Keyed* first = keys.data() + offsets[v];
+      Keyed* last = keys.data() + offsets[v + 1];
+      for (Keyed* i = first + 1; i < last; ++i)
+        for (Keyed* j = i; j > first && j->hi < (j - 1)->hi; --j) std::swap(*j, *(j - 1));
+      for (Keyed* run = first; run != last;) {
+        Keyed* end = run + 1;
+        while (end != last && end->hi == run->hi) ++end;
+        if (end - run == 2) {
+          const Index same_way = (run[0].half ^ run[1].half) & kSameWay ? 0 : kSameWay;
+          pair(run[0].half & ~kSameWay, (run[1].half & ~kSameWay) | same_way);
+          pair(run[1].half & ~kSameWay, (run[0].half & ~kSameWay) | same_way);
+        } else if (end - run > 2 && crowded[part][0] == kInvalidIndex) {
+          crowded[part] = {lo + v, run->hi};
+        }
+        run = end;
+      }
+    }
+  });
+  return crowded;
+}
+
+}  // namespace rugosa::detail
