@@ -34,6 +34,8 @@ endif()
 
 add_executable(bench_segment bench_segment.cpp alloc_counter.cpp)
 target_link_libraries(bench_segment PRIVATE rugosa_bench_support)
+target_compile_definitions(bench_segment PRIVATE RUGOSA_CLI="$<TARGET_FILE:rugosa_cli>")
+add_dependencies(bench_segment rugosa_cli)
 if(CGAL_FOUND)
   target_link_libraries(bench_segment PRIVATE CGAL::CGAL)
   target_compile_definitions(bench_segment PRIVATE RUGOSA_HAVE_CGAL=1)

@@ -133,17 +133,18 @@ void run_segment(const SegmentSettings& s) {
       const RenderOptions view{.yaw = s.view[0] * M_PI / 180, .pitch = s.view[1] * M_PI / 180};
       if (s.snapshots) write_level_snapshots(ldir, L, a, view);
       write_labels(ldir / "labels.seg", labels);
-      write_labels(ldir / "labels-on-input.seg",
-                   std::vector<std::int32_t>(L.labels_on_input.begin(), L.labels_on_input.end()));
+      std::vector<int> on_input = labels_on_input(seg, L);
+      write_labels(ldir / "labels-on-input.seg", on_input);
       if (L.level == color_level) {
         MeshAttributes in;
-        for (int r : L.labels_on_input) in.face_colors.push_back(colors[r]);
-        in.face_integers.push_back({"label", std::vector<std::int32_t>(L.labels_on_input.begin(), L.labels_on_input.end())});
+        in.face_colors.reserve(on_input.size());
+        for (int r : on_input) in.face_colors.push_back(colors[r]);
+        in.face_integers.push_back({"label", std::move(on_input)});
         write_mesh(tmp / "input-segmented.ply", mesh, in);
         if (s.snapshots) write_png(tmp / "input-segmented.png", render(mesh, in.face_colors, {}, view));
         if (remeshed) {
           // Each original face takes the label of the remeshed surface nearest to its centroid.
-          const std::vector<int> back = transfer_face_labels(mesh, L.labels_on_input, file.mesh);
+          const std::vector<int> back = transfer_face_labels(mesh, in.face_integers[0].values, file.mesh);
           MeshAttributes orig;
           for (int r : back) orig.face_colors.push_back(colors[r]);
           orig.face_integers.push_back({"label", std::vector<std::int32_t>(back.begin(), back.end())});

@@ -109,14 +109,19 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
                              options.merge_descriptor == MergeDescriptor::Roughness ? L.features : L.merge_features,
                              options.merge);
     L.seconds_merging = seconds_since(t0);
-    // Carry to the input: canonical face f of M^J descends from face f >> 2(J - j) of M^j.
-    L.labels_on_input.resize(mesh.num_faces());
-    const int shift = 2 * (J - j);
-    for (Index f = 0; f < mesh.num_faces(); ++f)
-      L.labels_on_input[s.hierarchy.face_order[f]] = L.merged.regions.face_region[f >> shift];
     s.levels.push_back(std::move(L));
   }
   return s;
+}
+
+std::vector<int> labels_on_input(const Segmentation& s, const LevelSegmentation& L) {
+  // Canonical face f of M^J descends from face f >> 2(J - j) of M^j.
+  const std::vector<Index>& order = s.hierarchy.face_order;
+  const std::vector<int>& region = L.merged.regions.face_region;
+  const int shift = 2 * (s.hierarchy.depth() - L.level);
+  std::vector<int> labels(order.size());
+  for (Index f = 0; f < order.size(); ++f) labels[order[f]] = region[f >> shift];
+  return labels;
 }
 
 }  // namespace rugosa

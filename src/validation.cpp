@@ -88,11 +88,12 @@ bool clearly_manifold(const TriangleMesh& mesh) {
   });
   if (!ok) return false;
   for (Index h = 0; h < 3 * nf; ++h) first_corner[from(h)] = h;
-  // One fan per vertex: rotating from one of its corners reaches all of them.
-  detail::for_two_halves(nv, Index{1} << 17, [&](std::size_t first, std::size_t last) {
-    for (std::size_t v = first; v < last && ok.load(std::memory_order_relaxed); ++v) {
-      const Index h0 = first_corner[v];
-      if (h0 == kInvalidIndex) continue;  // isolated: tolerated
+  // One fan per vertex: rotating from one of its corners reaches all of them. The walks start in face order, so
+  // that consecutive walks visit nearby faces (vertex order would jump across the mesh).
+  detail::for_two_halves(twin.size(), Index{1} << 18, [&](std::size_t first, std::size_t last) {
+    for (std::size_t c = first; c < last && ok.load(std::memory_order_relaxed); ++c) {
+      const Index h0 = static_cast<Index>(c), v = from(h0);
+      if (first_corner[v] != h0) continue;
       Index seen = 1;
       bool closed = false;
       for (Index h = h0; seen <= corners_at[v];) {  // forwards: across the half-edge coming into v

@@ -178,15 +178,17 @@ TEST(Segment, ExamplesSeparateRoughFromSmooth) {
       // Each final region lies at least 95% (by area) on one side of the truth, on levels fine enough for the
       // truth's border (drawn on the input) to cut few of their faces.
       if (L.mesh.num_faces() < 1000) continue;
+      const std::vector<int> on_input = labels_on_input(s, L);
+      ASSERT_EQ(on_input.size(), ex.mesh.num_faces());
       std::map<int, std::pair<double, double>> sides;
       for (Index f = 0; f < ex.mesh.num_faces(); ++f) {
-        auto& p = sides[L.labels_on_input[f]];
+        auto& p = sides[on_input[f]];
         (ex.face_truth[f] ? p.second : p.first) += area[f];
       }
       for (const auto& [label, p] : sides)
         EXPECT_GE(std::max(p.first, p.second) / (p.first + p.second), 0.95)
             << "shape " << int(shape) << " level " << L.level << " region " << label;
-      for (int l : L.labels_on_input) EXPECT_GE(l, 0);
+      for (int l : on_input) EXPECT_GE(l, 0);
       EXPECT_TRUE(regions_connected(L.mesh, L.merged.regions));
     }
   }
@@ -201,9 +203,10 @@ TEST(Segment, ShufflingAndRigidMotionGiveTheSamePartition) {
   const Segmentation b = segment(other, {.merge = {.target_regions = 4}});
   ASSERT_EQ(a.levels.size(), b.levels.size());
   for (std::size_t l = 0; l < a.levels.size(); ++l) {
+    const std::vector<int> in_a = labels_on_input(a, a.levels[l]), in_b = labels_on_input(b, b.levels[l]);
     std::vector<int> mapped(ex.mesh.num_faces());
-    for (Index f = 0; f < ex.mesh.num_faces(); ++f) mapped[f] = b.levels[l].labels_on_input[fperm[f]];
-    EXPECT_DOUBLE_EQ(rand_index(a.levels[l].labels_on_input, mapped), 1.0) << "level " << l;
+    for (Index f = 0; f < ex.mesh.num_faces(); ++f) mapped[f] = in_b[fperm[f]];
+    EXPECT_DOUBLE_EQ(rand_index(in_a, mapped), 1.0) << "level " << l;
   }
 }
 
@@ -293,9 +296,10 @@ TEST(Segment, MergeDescriptorChoosesWhatMergingCompares) {
     // The descriptor only changes merging: classification and growing are the same.
     EXPECT_EQ(R.grown.face_region, C.grown.face_region);
     EXPECT_EQ(C.merged.regions.count, std::min(3, C.grown.count));
-    for (int label : C.labels_on_input) EXPECT_GE(label, 0);
+    const std::vector<int> r_on_input = labels_on_input(rough, R), c_on_input = labels_on_input(curv, C);
+    for (int label : c_on_input) EXPECT_GE(label, 0);
     EXPECT_TRUE(regions_connected(C.mesh, C.merged.regions));
-    some_level_differs |= rand_index(R.labels_on_input, C.labels_on_input) < 1.0;
+    some_level_differs |= rand_index(r_on_input, c_on_input) < 1.0;
   }
   EXPECT_TRUE(some_level_differs) << "curvature merging gave the roughness partition on every level";
   EXPECT_EQ(parse_merge_descriptor("both"), MergeDescriptor::Both);

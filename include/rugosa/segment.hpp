@@ -52,7 +52,6 @@ struct LevelSegmentation {
   Clustering clustering;
   Regions grown;                     ///< after region growing
   MergeResult merged;                ///< after merging: the final regions
-  std::vector<int> labels_on_input;  ///< the final region of every input face, in input face order
   double seconds_features = 0, seconds_kmeans = 0, seconds_growing = 0, seconds_merging = 0;
 };
 
@@ -65,5 +64,10 @@ struct Segmentation {
 
 /// Runs the pipeline. \throw MeshError when the mesh has no subdivision level; InvalidArgument for bad options.
 Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options = {});
+
+/// The final region of every input face at level L of s, in input face order: each input face takes the region of
+/// its ancestor in M^j, through the face hierarchy. Made on demand (one label per input face and level would
+/// otherwise be kept for every level: 4 bytes per input face each).
+std::vector<int> labels_on_input(const Segmentation& s, const LevelSegmentation& L);
 
 }  // namespace rugosa
