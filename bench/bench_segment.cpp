@@ -77,7 +77,8 @@ void rugosa_segment_cli(benchmark::State& state) {
   state.counters["child_user_s"] = benchmark::Counter(user, benchmark::Counter::kAvgIterations);
   state.counters["child_sys_s"] = benchmark::Counter(system, benchmark::Counter::kAvgIterations);
 }
-BENCHMARK(rugosa_segment_cli)->Arg(7)->Arg(8)->Arg(9)->Unit(benchmark::kMillisecond)->UseRealTime()->MinWarmUpTime(1.0)->MinTime(3.0);
+BENCHMARK(rugosa_segment_cli)->Arg(7)->Arg(8)->Arg(9)->Unit(benchmark::kMillisecond)->UseRealTime()->MinWarmUpTime(1.0)->MinTime(2.0)
+    ->Repetitions(3)->ReportAggregatesOnly(true);  // the median of three: this VM drifts by 30% over minutes
 
 #ifdef RUGOSA_HAVE_CGAL
 void cgal_sdf_segmentation(benchmark::State& state) {
@@ -88,7 +89,10 @@ void cgal_sdf_segmentation(benchmark::State& state) {
   std::vector<Mesh::Vertex_index> vh;
   for (const Vec3& p : m.positions) vh.push_back(sm.add_vertex(K::Point_3(p.x(), p.y(), p.z())));
   for (const Triangle& t : m.triangles) sm.add_face(vh[t[0]], vh[t[1]], vh[t[2]]);
+  std::size_t peak = 0;
   for (auto _ : state) {
+    bench::reset_heap_peak();
+    const std::size_t before = bench::live_heap_bytes();
     auto sdf = sm.add_property_map<Mesh::Face_index, double>("f:sdf").first;
     auto seg = sm.add_property_map<Mesh::Face_index, std::size_t>("f:sid").first;
     CGAL::sdf_values(sm, sdf);
@@ -96,8 +100,10 @@ void cgal_sdf_segmentation(benchmark::State& state) {
     benchmark::DoNotOptimize(n);
     sm.remove_property_map(sdf);
     sm.remove_property_map(seg);
+    peak = bench::peak_heap_bytes() - before;
   }
   state.counters["faces"] = static_cast<double>(m.num_faces());
+  state.counters["peak_MiB"] = static_cast<double>(peak) / (1 << 20);  // the Surface_mesh itself excluded
 }
 BENCHMARK(cgal_sdf_segmentation)->Arg(7)->Unit(benchmark::kMillisecond)->Iterations(1);
 #endif
@@ -108,6 +114,7 @@ int main(int argc, char** argv) {
   return rugosa::bench::run_with_ratios(
       argc, argv,
       {{"cgal_sdf_segmentation/7", "rugosa_segment/7", "328k faces: CGAL sdf segmentation / rugosa segment (>= 100)"},
+       {"cgal_sdf_segmentation/7", "rugosa_segment_cli/7", "328k faces: CGAL sdf segmentation / whole command"},
        {"rugosa_segment/8", "rugosa_segment/7", "linearity 1.3M / 328k faces (4x faces: <= 4.5)"},
        {"rugosa_segment/9", "rugosa_segment/8", "linearity 5.2M / 1.3M faces (4x faces: <= 4.5)"},
        {"rugosa_segment_cli/8", "rugosa_segment_cli/7", "whole command, 1.3M / 328k faces (<= 4.5)"},
