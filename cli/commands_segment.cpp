@@ -60,11 +60,13 @@ void run_segment(const SegmentSettings& s) {
   const auto start = std::chrono::steady_clock::now();
   const MeshFile file = read_mesh(s.mesh);
   const double seconds_read = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  require_manifold(file.mesh, s.mesh);
   // With --remesh the pipeline runs on a semi-regular remeshing, and the labels come back to the original.
+  // Without, segment() checks that the mesh is manifold, on the half-edges its hierarchy recovery builds.
   std::optional<RemeshResult> remeshed;
-  if (s.remesh)
+  if (s.remesh) {
+    require_manifold(file.mesh, s.mesh);
     remeshed = remesh_with_progress(file.mesh, s.mesh, {.levels = s.remesh_levels, .base_faces = s.base_faces});
+  }
   const TriangleMesh& mesh = remeshed ? remeshed->mesh : file.mesh;
   SegmentOptions o;
   o.lifting.predict = parse_prediction(s.predict);
@@ -90,8 +92,10 @@ void run_segment(const SegmentSettings& s) {
   Segmentation seg;
   try {
     seg = segment(mesh, o);
-  } catch (const MeshError& e) {
+  } catch (const NotSemiRegular& e) {
     throw MeshError(s.mesh + ": " + e.what() + "; rerun with --remesh to segment a semi-regular remeshing of it");
+  } catch (const MeshError& e) {
+    throw MeshError(s.mesh + ": " + e.what());
   }
   const int J = seg.hierarchy.depth();
   // The report's recovered depth is the one segment() found: no second recovery.

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cassert>
 #include <numeric>
 #include <span>
@@ -89,6 +90,58 @@ CrowdedEdges pair_half_edges(std::span<const Triangle> tris, Index nv, std::span
     }
   });
   return crowded;
+}
+
+/// After pair_half_edges, over n_half = 3 #F half-edges whose twins twin(h) are known (kInvalidIndex on a
+/// boundary): true when no twins run the same way, no two neighbouring faces have the same third vertex (a
+/// duplicate face), and the corners at every vertex form one fan (rotating from one corner reaches all
+/// corners_at[v] of them). from(h) is the vertex half-edge h starts at. With the twins of a mesh that has no
+/// crowded edge and no degenerate face, this is validate()'s manifold test with consistent orientation.
+template <typename Twin, typename From>
+bool single_oriented_fans(Index n_half, Index nv, std::span<const Index> corners_at, Twin twin, From from) {
+  constexpr Index kNoTwin = kInvalidIndex;
+  const auto next = [](Index h) { return h % 3 == 2 ? h - 2 : h + 1; };
+  const auto prev = [](Index h) { return h % 3 == 0 ? h + 2 : h - 1; };
+  std::atomic<bool> ok{true};
+  for_two_halves(n_half, Index{1} << 18, [&](std::size_t first, std::size_t last) {
+    for (Index h = static_cast<Index>(first); h < last && ok.load(std::memory_order_relaxed); ++h) {
+      const Index t = twin(h);
+      if (t == kNoTwin) continue;
+      if ((t & kSameWay) != 0 || from(prev(h)) == from(prev(t))) ok.store(false, std::memory_order_relaxed);
+    }
+  });
+  if (!ok) return false;
+  std::vector<Index> first_corner(nv, kInvalidIndex);
+  for (Index h = 0; h < n_half; ++h) first_corner[from(h)] = h;
+  // The walks start in face order, so that consecutive walks visit nearby faces (vertex order would jump across
+  // the mesh).
+  for_two_halves(n_half, Index{1} << 18, [&](std::size_t first, std::size_t last) {
+    for (Index h0 = static_cast<Index>(first); h0 < last && ok.load(std::memory_order_relaxed); ++h0) {
+      const Index v = from(h0);
+      if (first_corner[v] != h0) continue;
+      Index seen = 1;
+      bool closed = false;
+      for (Index h = h0; seen <= corners_at[v];) {  // forwards: across the half-edge coming into v
+        const Index t = twin(prev(h));
+        if (t == kNoTwin) break;
+        if (t == h0) {
+          closed = true;
+          break;
+        }
+        h = t;
+        ++seen;
+      }
+      if (!closed)
+        for (Index h = h0; seen <= corners_at[v];) {  // backwards from the boundary's other side
+          const Index t = twin(h);
+          if (t == kNoTwin) break;
+          h = next(t);
+          ++seen;
+        }
+      if (seen != corners_at[v]) ok.store(false, std::memory_order_relaxed);
+    }
+  });
+  return ok.load();
 }
 
 }  // namespace rugosa::detail

@@ -24,6 +24,7 @@
 #include <rugosa/hierarchy.hpp>
 #include <rugosa/subdivision.hpp>
 #include <rugosa/topology.hpp>
+#include <rugosa/validation.hpp>
 
 #include <algorithm>
 #include <cassert>
@@ -64,8 +65,8 @@ struct VertexFacts {
 constexpr Index kUnvisited = kInvalidIndex;
 constexpr Index kCorner = kInvalidIndex - 1;
 
-// The input's faces with the twins of their half-edges, and its vertex facts. \throw MeshError on an edge with
-// more than two faces.
+// The input's faces with the twins of their half-edges, and its vertex facts; empty when an edge has more than two
+// faces.
 std::vector<Face> input_faces(std::span<const Triangle> tris, Index nv, VertexFacts& facts) {
   const Index nf = static_cast<Index>(tris.size());
   std::vector<Face> faces(nf);
@@ -77,8 +78,7 @@ std::vector<Face> input_faces(std::span<const Triangle> tris, Index nv, VertexFa
   facts.boundary.assign(nv, 0);
   const detail::CrowdedEdges crowded =
       detail::pair_half_edges(tris, nv, facts.faces, [&](Index h, Index t) { faces[h / 3].twin[h % 3] = t; });
-  for (const auto& edge : crowded)
-    if (edge[0] != kInvalidIndex) throw MeshError(fmt::format("edge ({}, {}) has more than two faces", edge[0], edge[1]));
+  if (crowded[0][0] != kInvalidIndex || crowded[1][0] != kInvalidIndex) return {};
   for (const Face& face : faces)
     for (int k = 0; k < 3; ++k)
       if (face.twin[k] == kNoTwin) facts.boundary[face.tri[k]] = facts.boundary[face.tri[(k + 1) % 3]] = 1;
@@ -479,13 +479,35 @@ int build_canonical(SubdivisionHierarchy& h, const TriangleMesh& mesh, const std
   return -1;
 }
 
+// \throw MeshError with validate()'s first problem unless `mesh` is a manifold triangle mesh as far as its
+// connectivity goes (coordinates do not matter to recovery: they are judged with all positions at the origin).
+void refuse_nonmanifold(const TriangleMesh& mesh) {
+  const TriangleMesh connectivity{std::vector<Vec3>(mesh.num_vertices(), Vec3::Zero()), mesh.triangles};
+  const ValidationReport r = validate(connectivity);
+  if (!r.manifold()) throw MeshError("not a manifold triangle mesh: " + r.first_problem);
+}
+
 }  // namespace
 
 SubdivisionHierarchy recover_hierarchy(const TriangleMesh& mesh, const HierarchyOptions& options) {
   if (mesh.num_faces() > kMaxFaces)
     throw MeshError(fmt::format("{} faces are more than hierarchy recovery handles ({})", mesh.num_faces(), kMaxFaces));
+  // The manifold test runs on the twins that recovery builds anyway; validate() only for a mesh it cannot clear.
+  const Index nv = mesh.num_vertices();
+  bool clear = std::all_of(mesh.triangles.begin(), mesh.triangles.end(), [&](const Triangle& t) {
+    return t[0] < nv && t[1] < nv && t[2] < nv && t[0] != t[1] && t[1] != t[2] && t[2] != t[0];
+  });
   VertexFacts facts;
-  std::vector<Face> faces = input_faces(mesh.triangles, mesh.num_vertices(), facts);
+  std::vector<Face> faces;
+  if (clear) faces = input_faces(mesh.triangles, nv, facts);
+  clear = clear && faces.size() == mesh.num_faces() &&
+          detail::single_oriented_fans(
+              3 * mesh.num_faces(), nv, facts.faces, [&](Index h) { return faces[h / 3].twin[h % 3]; },
+              [&](Index h) { return faces[h / 3].tri[h % 3]; });
+  if (!clear) {
+    refuse_nonmanifold(mesh);  // returns for a mesh whose only fault is orientation
+    if (faces.size() != mesh.num_faces()) faces = input_faces(mesh.triangles, nv, facts);
+  }
   const Index input_edges = edge_count(faces);
   SubdivisionHierarchy h;
   Index components = 0;

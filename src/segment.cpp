@@ -48,10 +48,13 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
     throw InvalidArgument(fmt::format("{} weights for {} features", options.weights.size(), options.features.size()));
   Segmentation s;
   auto t0 = std::chrono::steady_clock::now();
-  s.hierarchy = recover_hierarchy(mesh);
+  s.hierarchy = recover_hierarchy(mesh);  // refuses a mesh that is not manifold
   s.seconds_hierarchy = seconds_since(t0);
+  for (Index v = 0; v < mesh.num_vertices(); ++v)
+    if (!mesh.positions[v].allFinite())
+      throw MeshError(fmt::format("not a manifold triangle mesh: vertex {} has a non-finite coordinate", v));
   const int J = s.hierarchy.depth();
-  if (J == 0) throw MeshError("0 subdivision levels: " + s.hierarchy.stop_reason);
+  if (J == 0) throw NotSemiRegular("0 subdivision levels: " + s.hierarchy.stop_reason);
   std::vector<int> levels = options.levels;
   if (levels.empty())
     for (int j = 0; j < J; ++j) levels.push_back(j);

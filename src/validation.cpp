@@ -9,7 +9,6 @@
 #include <rugosa/validation.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <fmt/format.h>
 #include <numeric>
@@ -68,55 +67,12 @@ bool clearly_manifold(const TriangleMesh& mesh) {
     if (t[0] >= nv || t[1] >= nv || t[2] >= nv || is_degenerate(t)) return false;
   for (const Vec3& p : mesh.positions)
     if (!p.allFinite()) return false;
-  constexpr Index kNoTwin = kInvalidIndex;
-  std::vector<Index> twin(std::size_t{3} * nf, kNoTwin), corners_at(nv), first_corner(nv, kInvalidIndex);
+  std::vector<Index> twin(std::size_t{3} * nf, kInvalidIndex), corners_at(nv);
   const detail::CrowdedEdges crowded =
       detail::pair_half_edges(mesh.triangles, nv, corners_at, [&](Index h, Index t) { twin[h] = t; });
   if (crowded[0][0] != kInvalidIndex || crowded[1][0] != kInvalidIndex) return false;
-  const auto next = [](Index h) { return h % 3 == 2 ? h - 2 : h + 1; };
-  const auto prev = [](Index h) { return h % 3 == 0 ? h + 2 : h - 1; };
-  const auto from = [&](Index h) { return mesh.triangles[h / 3][h % 3]; };
-  std::atomic<bool> ok{true};
-  detail::for_two_halves(twin.size(), Index{1} << 18, [&](std::size_t first, std::size_t last) {
-    for (std::size_t h = first; h < last && ok.load(std::memory_order_relaxed); ++h) {
-      const Index t = twin[h];
-      if (t == kNoTwin) continue;
-      // Twins running the same way: inconsistent orientation. The same vertex opposite both: a duplicate face.
-      if ((t & detail::kSameWay) != 0 || from(prev(static_cast<Index>(h))) == from(prev(t)))
-        ok.store(false, std::memory_order_relaxed);
-    }
-  });
-  if (!ok) return false;
-  for (Index h = 0; h < 3 * nf; ++h) first_corner[from(h)] = h;
-  // One fan per vertex: rotating from one of its corners reaches all of them. The walks start in face order, so
-  // that consecutive walks visit nearby faces (vertex order would jump across the mesh).
-  detail::for_two_halves(twin.size(), Index{1} << 18, [&](std::size_t first, std::size_t last) {
-    for (std::size_t c = first; c < last && ok.load(std::memory_order_relaxed); ++c) {
-      const Index h0 = static_cast<Index>(c), v = from(h0);
-      if (first_corner[v] != h0) continue;
-      Index seen = 1;
-      bool closed = false;
-      for (Index h = h0; seen <= corners_at[v];) {  // forwards: across the half-edge coming into v
-        const Index t = twin[prev(h)];
-        if (t == kNoTwin) break;
-        if (t == h0) {
-          closed = true;
-          break;
-        }
-        h = t;
-        ++seen;
-      }
-      if (!closed)
-        for (Index h = h0; seen <= corners_at[v];) {  // backwards from the boundary's other side
-          const Index t = twin[h];
-          if (t == kNoTwin) break;
-          h = next(t);
-          ++seen;
-        }
-      if (seen != corners_at[v]) ok.store(false, std::memory_order_relaxed);
-    }
-  });
-  return ok.load();
+  return detail::single_oriented_fans(
+      3 * nf, nv, corners_at, [&](Index h) { return twin[h]; }, [&](Index h) { return mesh.triangles[h / 3][h % 3]; });
 }
 
 }  // namespace detail

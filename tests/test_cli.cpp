@@ -101,6 +101,21 @@ TEST_F(Cli, BadCorpusGivesExitTwoOneLineAndNoOutput) {
   EXPECT_EQ(files, checked);
 }
 
+// segment leaves the manifold check to the library (on its hierarchy recovery's half-edges): same message.
+TEST_F(Cli, SegmentRefusesNonManifoldMeshesWithTheConvertMessage) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"nonmanifold_edge.off", "not a manifold triangle mesh: edge (0, 1) is shared by 3 faces"},
+      {"nonmanifold_vertex.off", "not a manifold triangle mesh: vertex 0 joins separate fans of faces"},
+  };
+  for (const auto& [file, message] : cases) {
+    const fs::path in = kBad / file, out = dir_ / "segmented";
+    const CliResult r = run("segment \"" + in.string() + "\" -o \"" + out.string() + "\"");
+    EXPECT_EQ(r.code, 2) << file;
+    EXPECT_EQ(r.err, "rugosa: error: " + in.string() + ": " + message + "\n") << file;
+    EXPECT_FALSE(fs::exists(out)) << file;
+  }
+}
+
 TEST_F(Cli, InfoStillDescribesNonManifoldMeshes) {
   const CliResult r = run("info --json \"" + (kBad / "nonmanifold_edge.off").string() + "\"");
   ASSERT_EQ(r.code, 0) << r.err;

@@ -220,3 +220,39 @@ TEST(Hierarchy, FacesThatDisagreeOnOrientationChangeNothing) {
   for (int j = 0; j <= 3; ++j) EXPECT_EQ(h.levels[j].triangles.size(), reference.levels[j].triangles.size());
   EXPECT_EQ(h.levels[0].num_vertices, reference.levels[0].num_vertices);
 }
+
+// Recovery checks manifoldness itself, on its own half-edge twins, and refuses with validate()'s message; on a
+// large mesh (two threads) as on a tiny one. Faces that disagree on orientation stay accepted (test above).
+TEST(Hierarchy, RefusesNonManifoldMeshesWithTheValidationMessage) {
+  const TriangleMesh sphere = make_example(ExampleShape::Sphere, {.levels = 6}).mesh;  // 81,920 faces
+  std::vector<TriangleMesh> bad;
+  TriangleMesh bowtie = sphere;  // a tetrahedron hung from vertex 0 by its apex
+  const Index n = bowtie.num_vertices();
+  for (const Vec3& p : {Vec3(5, 0, 0), Vec3(5, 1, 0), Vec3(5, 0, 1)}) bowtie.positions.push_back(p);
+  for (const Triangle& t : {Triangle{0, n, n + 1}, Triangle{0, n + 1, n + 2}, Triangle{0, n + 2, n}, Triangle{n, n + 2, n + 1}})
+    bowtie.triangles.push_back(t);
+  bad.push_back(bowtie);
+  TriangleMesh crowded = sphere;
+  crowded.triangles.push_back({sphere.triangles[3][1], sphere.triangles[3][0], n - 1});
+  bad.push_back(crowded);
+  TriangleMesh duplicate = test::triangle();
+  duplicate.triangles.push_back({0, 2, 1});
+  bad.push_back(duplicate);
+  TriangleMesh out_of_range = sphere;
+  out_of_range.triangles[4][0] = n + 7;
+  bad.push_back(out_of_range);
+  for (std::size_t i = 0; i < bad.size(); ++i) {
+    const ValidationReport r = validate(bad[i]);
+    ASSERT_FALSE(r.manifold()) << i;
+    try {
+      recover_hierarchy(bad[i]);
+      ADD_FAILURE() << "mesh " << i << " was accepted";
+    } catch (const MeshError& e) {
+      EXPECT_EQ(std::string(e.what()), "not a manifold triangle mesh: " + r.first_problem) << i;
+    }
+  }
+  // Coordinates do not matter to recovery.
+  TriangleMesh nan = sphere;
+  nan.positions[1].x() = std::nan("");
+  EXPECT_EQ(recover_hierarchy(nan).depth(), 6);
+}

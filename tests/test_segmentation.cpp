@@ -8,6 +8,7 @@
 #include <rugosa/subdivision.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <gtest/gtest.h>
 #include <map>
 #include <numeric>
@@ -212,7 +213,15 @@ TEST(Segment, ShufflingAndRigidMotionGiveTheSamePartition) {
 
 TEST(Segment, DegenerateRequests) {
   const Example ex = make_example(ExampleShape::Sphere, {.levels = 3});
-  EXPECT_THROW(segment(test::tetrahedron(), {}), MeshError);  // no subdivision level
+  EXPECT_THROW(segment(test::tetrahedron(), {}), NotSemiRegular);  // no subdivision level
+  TriangleMesh nan = ex.mesh;
+  nan.positions[5].z() = std::nan("");
+  try {
+    segment(nan, {});
+    ADD_FAILURE() << "a NaN coordinate was accepted";
+  } catch (const MeshError& e) {
+    EXPECT_EQ(std::string(e.what()), "not a manifold triangle mesh: vertex 5 has a non-finite coordinate");
+  }
   EXPECT_THROW(segment(ex.mesh, {.levels = {3}}), InvalidArgument);  // the input level has no coefficients
   EXPECT_THROW(segment(ex.mesh, {.features = {}}), InvalidArgument);
   const Segmentation one = segment(ex.mesh, {.merge = {.target_regions = 1}});

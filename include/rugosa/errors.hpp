@@ -33,6 +33,12 @@ class MeshError : public Error {
   using Error::Error;
 };
 
+/// A mesh with no subdivision level where the operation needs one (it is not semi-regular); `what()` says why.
+class NotSemiRegular : public MeshError {
+ public:
+  using MeshError::MeshError;
+};
+
 /// A caller passed an argument outside the documented domain (an unknown option value, a negative level, ...).
 class InvalidArgument : public std::invalid_argument {
  public:

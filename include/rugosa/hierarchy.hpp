@@ -56,7 +56,9 @@ struct SubdivisionHierarchy {
 /// Finds the largest J such that `mesh` is J times 1-to-4 subdivided from a base mesh, and builds the hierarchy.
 /// Linear time: for each level, a seeded crawl over the faces (Taubin's covering-mesh idea, WTT's crawler).
 /// A mesh that is not semi-regular gets J = 0 and a stop_reason; that is not an error.
-/// \pre mesh is a manifold triangle mesh (validate()). \throw MeshError if an edge has more than two faces.
+/// \throw MeshError ("not a manifold triangle mesh: " and validate()'s first problem) unless the mesh's
+/// connectivity is that of a manifold triangle mesh (faces that disagree on orientation are fine). The test runs
+/// on the half-edge twins recovery needs anyway; validate() runs only for a mesh that test cannot clear.
 SubdivisionHierarchy recover_hierarchy(const TriangleMesh& mesh, const HierarchyOptions& options = {});
 
 /// Positions in level order: entry i is the input position of vertex_order[i]. M^j uses the first V_j.
