@@ -102,43 +102,70 @@ bool single_oriented_fans(Index n_half, Index nv, std::span<const Index> corners
   constexpr Index kNoTwin = kInvalidIndex;
   const auto next = [](Index h) { return h % 3 == 2 ? h - 2 : h + 1; };
   const auto prev = [](Index h) { return h % 3 == 0 ? h + 2 : h - 1; };
+  const auto opposite = [&](Index h) { return from(prev(h)); };  // the face's vertex off half-edge h
+  // One corner per vertex starts its walk (any one: the two threads may race to write it).
+  std::vector<Index> first_corner(nv, kInvalidIndex);
+  for_two_halves(n_half, Index{1} << 18, [&](std::size_t first, std::size_t last) {
+    for (Index h = static_cast<Index>(first); h < last; ++h)
+      std::atomic_ref<Index>(first_corner[from(h)]).store(h, std::memory_order_relaxed);
+  });
+  // Every interior edge at a vertex is crossed by the vertex's walk, which checks the twins' orientation and
+  // third vertices on the way. The walks start in face order, so that consecutive walks visit nearby faces, and
+  // kWalks of them advance in turn: on a shuffled mesh every step is a cache miss, and the steps of different
+  // walks do not wait for one another.
+  constexpr int kWalks = 16;
+  struct Walk {
+    Index start = kInvalidIndex, at = 0, seen = 0;
+    bool forwards = true;
+  };
   std::atomic<bool> ok{true};
   for_two_halves(n_half, Index{1} << 18, [&](std::size_t first, std::size_t last) {
-    for (Index h = static_cast<Index>(first); h < last && ok.load(std::memory_order_relaxed); ++h) {
-      const Index t = twin(h);
-      if (t == kNoTwin) continue;
-      if ((t & kSameWay) != 0 || from(prev(h)) == from(prev(t))) ok.store(false, std::memory_order_relaxed);
-    }
-  });
-  if (!ok) return false;
-  std::vector<Index> first_corner(nv, kInvalidIndex);
-  for (Index h = 0; h < n_half; ++h) first_corner[from(h)] = h;
-  // The walks start in face order, so that consecutive walks visit nearby faces (vertex order would jump across
-  // the mesh).
-  for_two_halves(n_half, Index{1} << 18, [&](std::size_t first, std::size_t last) {
-    for (Index h0 = static_cast<Index>(first); h0 < last && ok.load(std::memory_order_relaxed); ++h0) {
-      const Index v = from(h0);
-      if (first_corner[v] != h0) continue;
-      Index seen = 1;
-      bool closed = false;
-      for (Index h = h0; seen <= corners_at[v];) {  // forwards: across the half-edge coming into v
-        const Index t = twin(prev(h));
-        if (t == kNoTwin) break;
-        if (t == h0) {
-          closed = true;
-          break;
+    std::array<Walk, kWalks> walks;
+    Index h0 = static_cast<Index>(first);
+    int active = 0;
+    auto finish = [&](Walk& w, bool good) {
+      if (!good || w.seen != corners_at[from(w.start)]) ok.store(false, std::memory_order_relaxed);
+      w.start = kInvalidIndex;
+      --active;
+    };
+    // Crosses from half-edge x to its twin t: false when they run the same way or their faces are duplicates.
+    auto crossable = [&](Index x, Index t) { return (t & kSameWay) == 0 && opposite(x) != opposite(t); };
+    while (ok.load(std::memory_order_relaxed)) {
+      for (Walk& w : walks) {
+        if (w.start == kInvalidIndex) {  // take the next vertex whose first corner comes up
+          while (h0 < last && first_corner[from(h0)] != h0) ++h0;
+          if (h0 == last) continue;
+          w = {h0, h0, 1, true};
+          ++h0;
+          ++active;
+          continue;
         }
-        h = t;
-        ++seen;
+        if (w.forwards) {  // across the half-edge coming into the vertex
+          const Index in = prev(w.at), t = twin(in);
+          if (t == kNoTwin) {
+            w.forwards = false;  // open fan: go back from the start to the boundary's other side
+            w.at = w.start;
+          } else if (!crossable(in, t)) {
+            finish(w, false);
+          } else if (t == w.start) {
+            finish(w, true);
+          } else {
+            w.at = t;
+            if (++w.seen > corners_at[from(w.start)]) finish(w, false);
+          }
+        } else {
+          const Index t = twin(w.at);
+          if (t == kNoTwin) {
+            finish(w, true);
+          } else if (!crossable(w.at, t)) {
+            finish(w, false);
+          } else {
+            w.at = next(t);
+            if (++w.seen > corners_at[from(w.start)]) finish(w, false);
+          }
+        }
       }
-      if (!closed)
-        for (Index h = h0; seen <= corners_at[v];) {  // backwards from the boundary's other side
-          const Index t = twin(h);
-          if (t == kNoTwin) break;
-          h = next(t);
-          ++seen;
-        }
-      if (seen != corners_at[v]) ok.store(false, std::memory_order_relaxed);
+      if (active == 0 && h0 == last) break;
     }
   });
   return ok.load();
