@@ -52,14 +52,16 @@ void read_off(benchmark::State& state) {
   state.counters["faces"] = static_cast<double>(20 << (2 * state.range(0)));
 }
 
-void recover(benchmark::State& state) {
+// `recover` includes recovery's manifold check (the default); `recover_unchecked` skips its fan walks, as for a
+// mesh the caller has validated (HierarchyOptions::check_manifold = false).
+void recover_with(benchmark::State& state, bool check_manifold) {
   const TriangleMesh mesh = read_mesh(input(static_cast<int>(state.range(0)))).mesh;
   std::size_t peak = 0;
   int depth = 0;
   for (auto _ : state) {
     bench::reset_heap_peak();
     const std::size_t before = bench::live_heap_bytes();
-    SubdivisionHierarchy h = recover_hierarchy(mesh);
+    SubdivisionHierarchy h = recover_hierarchy(mesh, {.check_manifold = check_manifold});
     peak = bench::peak_heap_bytes() - before;
     depth = h.depth();
     benchmark::DoNotOptimize(h.levels.data());
@@ -71,7 +73,10 @@ void recover(benchmark::State& state) {
 }
 
 BENCHMARK(read_off)->Arg(6)->Arg(7)->Arg(8)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+void recover(benchmark::State& state) { recover_with(state, true); }
+void recover_unchecked(benchmark::State& state) { recover_with(state, false); }
 BENCHMARK(recover)->Arg(6)->Arg(7)->Arg(8)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(recover_unchecked)->Arg(7)->Arg(8)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 }  // namespace
 
@@ -80,5 +85,6 @@ int main(int argc, char** argv) {
       argc, argv,
       {{"recover/8", "read_off/8", "1.3M faces: recover_hierarchy / read OFF (target <= 1)"},
        {"recover/7", "read_off/7", "328k faces: recover_hierarchy / read OFF"},
-       {"recover/8", "recover/7", "linearity: recover 1.3M / 328k faces (4x faces: ~4)"}});
+       {"recover/8", "recover/7", "linearity: recover 1.3M / 328k faces (4x faces: ~4)"},
+       {"recover_unchecked/8", "read_off/8", "1.3M faces: recovery without its manifold check / read OFF"}});
 }

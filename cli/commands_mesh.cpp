@@ -77,7 +77,7 @@ void run_info(const InfoSettings& s) {
   if (file.polygons_split > 0) j["polygons_split"] = file.polygons_split;
   SubdivisionHierarchy h;
   if (r.manifold()) {
-    h = recover_hierarchy(mesh, {.max_levels = s.max_levels});
+    h = recover_hierarchy(mesh, {.max_levels = s.max_levels, .check_manifold = false});  // validated above
     j["subdivision_levels"] = h.depth();
     nlohmann::ordered_json levels = nlohmann::ordered_json::array();
     for (int l = 0; l <= h.depth(); ++l)
@@ -162,7 +162,7 @@ struct CoarsenSettings {
 void run_coarsen(const CoarsenSettings& s) {
   const MeshFile file = read_mesh(s.input);
   require_manifold(file.mesh, s.input);
-  const SubdivisionHierarchy h = recover_hierarchy(file.mesh);
+  const SubdivisionHierarchy h = recover_hierarchy(file.mesh, {.check_manifold = false});
   if (h.depth() == 0) throw MeshError(s.input + ": 0 subdivision levels: " + h.stop_reason);
   if (s.level > h.depth())
     throw InvalidArgument(fmt::format("{}: --level {} but the mesh has levels 0 to {}", s.input, s.level, h.depth()));

@@ -71,7 +71,7 @@ void run_roughness(const RoughnessSettings& s) {
 
   const MeshFile file = read_mesh(s.mesh);
   require_manifold(file.mesh, s.mesh);
-  const SubdivisionHierarchy h = recover_hierarchy(file.mesh);
+  const SubdivisionHierarchy h = recover_hierarchy(file.mesh, {.check_manifold = false});  // checked above
   if (h.depth() == 0)
     throw MeshError(s.mesh + ": 0 subdivision levels: " + h.stop_reason + "; remesh it into a semi-regular mesh first");
   std::vector<int> levels;

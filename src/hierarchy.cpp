@@ -501,9 +501,10 @@ SubdivisionHierarchy recover_hierarchy(const TriangleMesh& mesh, const Hierarchy
   std::vector<Face> faces;
   if (clear) faces = input_faces(mesh.triangles, nv, facts);
   clear = clear && faces.size() == mesh.num_faces() &&
-          detail::single_oriented_fans(
-              3 * mesh.num_faces(), nv, facts.faces, [&](Index h) { return faces[h / 3].twin[h % 3]; },
-              [&](Index h) { return faces[h / 3].tri[h % 3]; });
+          (!options.check_manifold ||
+           detail::single_oriented_fans(
+               3 * mesh.num_faces(), nv, facts.faces, [&](Index h) { return faces[h / 3].twin[h % 3]; },
+               [&](Index h) { return faces[h / 3].tri[h % 3]; }));
   if (!clear) {
     refuse_nonmanifold(mesh);  // returns for a mesh whose only fault is orientation
     if (faces.size() != mesh.num_faces()) faces = input_faces(mesh.triangles, nv, facts);

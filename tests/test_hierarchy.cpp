@@ -251,6 +251,12 @@ TEST(Hierarchy, RefusesNonManifoldMeshesWithTheValidationMessage) {
       EXPECT_EQ(std::string(e.what()), "not a manifold triangle mesh: " + r.first_problem) << i;
     }
   }
+  // Without the fan walks, crowded edges are still refused, and a manifold mesh gives the same hierarchy.
+  EXPECT_THROW(recover_hierarchy(crowded, {.check_manifold = false}), MeshError);
+  const SubdivisionHierarchy checked = recover_hierarchy(sphere), unchecked = recover_hierarchy(sphere, {.check_manifold = false});
+  ASSERT_EQ(unchecked.depth(), checked.depth());
+  for (int j = 0; j <= checked.depth(); ++j) EXPECT_EQ(unchecked.levels[j].triangles, checked.levels[j].triangles);
+  EXPECT_EQ(unchecked.vertex_order, checked.vertex_order);
   // Coordinates do not matter to recovery.
   TriangleMesh nan = sphere;
   nan.positions[1].x() = std::nan("");

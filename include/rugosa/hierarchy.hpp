@@ -20,6 +20,10 @@ namespace rugosa {
 /// Options of recover_hierarchy().
 struct HierarchyOptions {
   int max_levels = -1;  ///< stop after this many levels (-1: as many as the mesh has)
+  /// Check that the mesh is manifold (every vertex one fan, no duplicate face). false when the caller has just
+  /// validated it: the check walks every vertex's fan, about a third of recovery's time on a shuffled file.
+  /// Indices out of range, repeated indices and edges with more than two faces are refused either way.
+  bool check_manifold = true;
 };
 
 /// One level M^j of a hierarchy, in level-ordered vertex numbering.
@@ -59,6 +63,7 @@ struct SubdivisionHierarchy {
 /// \throw MeshError ("not a manifold triangle mesh: " and validate()'s first problem) unless the mesh's
 /// connectivity is that of a manifold triangle mesh (faces that disagree on orientation are fine). The test runs
 /// on the half-edge twins recovery needs anyway; validate() runs only for a mesh that test cannot clear.
+/// HierarchyOptions::check_manifold = false skips the fan walks for a mesh the caller has validated.
 SubdivisionHierarchy recover_hierarchy(const TriangleMesh& mesh, const HierarchyOptions& options = {});
 
 /// Positions in level order: entry i is the input position of vertex_order[i]. M^j uses the first V_j.
