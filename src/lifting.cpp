@@ -324,9 +324,12 @@ void LiftingTransform::predict(const Level& L, std::span<Vec3> x, double sign) c
 }
 
 WaveletDecomposition LiftingTransform::analyze(std::span<const Vec3> positions) const {
+  return analyze(std::vector<Vec3>(positions.begin(), positions.end()));
+}
+
+WaveletDecomposition LiftingTransform::analyze(std::vector<Vec3> x) const {
   const int J = depth();
   WaveletDecomposition d;
-  std::vector<Vec3> x(positions.begin(), positions.end());
   d.approximations.resize(J + 1);
   d.coefficients.resize(J);
   d.approximations[J] = x;

@@ -62,7 +62,8 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
     if (j < 0 || j >= J) throw InvalidArgument(fmt::format("level {}: the analysis levels are 0 to {}", j, J - 1));
 
   t0 = std::chrono::steady_clock::now();
-  const WaveletDecomposition d = analyze(s.hierarchy, mesh, options.lifting);
+  WaveletDecomposition d = analyze(s.hierarchy, mesh, options.lifting);
+  d.approximations[J] = {};  // the input again, in level order: the levels need only their own approximations
   s.seconds_analysis = seconds_since(t0);
   RoughnessOptions ropt = options.roughness;
   if (ropt.length_scale <= 0) ropt.length_scale = mean_half_edge_length(mesh);
@@ -88,11 +89,16 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
       merge_weights.push_back(1.0);
     }
 
-  for (int j : levels) {
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    const int j = levels[i];
     LevelSegmentation L;
     L.level = j;
     t0 = std::chrono::steady_clock::now();
     LevelRoughness r = level_roughness(s.hierarchy, mesh, d, j, measures, ropt);
+    if (std::find(levels.begin() + i + 1, levels.end(), j) == levels.end()) {  // the last use of level j
+      d.coefficients[j] = {};
+      d.approximations[j] = {};
+    }
     L.mesh = std::move(r.mesh);
     L.topology = std::move(r.topology);
     L.measures = measures;
