@@ -171,8 +171,10 @@ MeshFile read_mesh(const std::filesystem::path& path, const ReadOptions& options
   return read_mesh_from_memory(bytes.view(), path.string(), opts);
 }
 
-std::string encode_mesh(const TriangleMesh& mesh, MeshFormat format, const MeshAttributes& attributes,
-                        const WriteOptions& options) {
+namespace {
+
+void encode_into(io_detail::ByteSink& sink, const TriangleMesh& mesh, MeshFormat format,
+                 const MeshAttributes& attributes, const WriteOptions& options) {
   auto check = [](std::size_t got, std::size_t want, const std::string& what) {
     if (got != 0 && got != want)
       throw InvalidArgument(fmt::format("{} has {} entries, expected {}", what, got, want));
@@ -184,12 +186,66 @@ std::string encode_mesh(const TriangleMesh& mesh, MeshFormat format, const MeshA
   for (const auto& s : attributes.face_scalars) check(s.values.size(), mesh.num_faces(), "face " + s.name);
   for (const auto& s : attributes.face_integers) check(s.values.size(), mesh.num_faces(), "face " + s.name);
   switch (format) {
-    case MeshFormat::Off: return io_detail::encode_off(mesh, attributes);
-    case MeshFormat::Obj: return io_detail::encode_obj(mesh, attributes);
-    case MeshFormat::Ply: return io_detail::encode_ply(mesh, attributes, options);
-    case MeshFormat::Stl: return io_detail::encode_stl(mesh, options);
+    case MeshFormat::Off: return io_detail::encode_off(sink, mesh, attributes);
+    case MeshFormat::Obj: return io_detail::encode_obj(sink, mesh, attributes);
+    case MeshFormat::Ply: return io_detail::encode_ply(sink, mesh, attributes, options);
+    case MeshFormat::Stl: return io_detail::encode_stl(sink, mesh, options);
   }
   throw InvalidArgument("unknown mesh format");
+}
+
+// A file written under a temporary name next to its destination and renamed when complete, so that readers
+// never see part of it; removed if anything fails first.
+class AtomicFile {
+ public:
+  explicit AtomicFile(const std::filesystem::path& path) : path_(path) {
+    const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+    tmp_ = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
+    fd_ = ::mkstemp(tmp_.data());
+    if (fd_ < 0) throw OutputError(fmt::format("{}: cannot create: {}", path.string(), std::strerror(errno)));
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    ::fchmod(fd_, 0666 & ~mask);
+  }
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  ~AtomicFile() {
+    if (fd_ >= 0) ::close(fd_);
+    if (!committed_) ::unlink(tmp_.c_str());
+  }
+  void write(std::string_view bytes) {
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+      const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) fail();
+      done += static_cast<std::size_t>(n);
+    }
+  }
+  void commit() {
+    const int fd = fd_;
+    fd_ = -1;
+    if (::close(fd) != 0 || ::rename(tmp_.c_str(), path_.c_str()) != 0) fail();
+    committed_ = true;
+  }
+
+ private:
+  [[noreturn]] void fail() const {
+    throw OutputError(fmt::format("{}: cannot write: {}", path_.string(), std::strerror(errno)));
+  }
+  std::filesystem::path path_;
+  std::string tmp_;
+  int fd_ = -1;
+  bool committed_ = false;
+};
+
+}  // namespace
+
+std::string encode_mesh(const TriangleMesh& mesh, MeshFormat format, const MeshAttributes& attributes,
+                        const WriteOptions& options) {
+  io_detail::ByteSink sink;
+  encode_into(sink, mesh, format, attributes, options);
+  return sink.finish();
 }
 
 void write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh, const MeshAttributes& attributes,
@@ -197,44 +253,31 @@ void write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh, con
   const auto format = options.format ? options.format : format_from_extension(path);
   if (!format)
     throw InvalidArgument(fmt::format("{}: unknown output format (use .off, .obj, .ply or .stl)", path.string()));
-  write_file_atomic(path, encode_mesh(mesh, *format, attributes, options));
+  AtomicFile file(path);
+  io_detail::ByteSink sink([&](std::string_view bytes) { file.write(bytes); });
+  encode_into(sink, mesh, *format, attributes, options);
+  sink.finish();
+  file.commit();
 }
 
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes) {
-  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  std::string tmpl = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
-  const int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) throw OutputError(fmt::format("{}: cannot create: {}", path.string(), std::strerror(errno)));
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, 0666 & ~mask);
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmpl.c_str());
-      throw OutputError(fmt::format("{}: cannot write: {}", path.string(), std::strerror(err)));
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::close(fd) != 0 || ::rename(tmpl.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmpl.c_str());
-    throw OutputError(fmt::format("{}: cannot write: {}", path.string(), std::strerror(err)));
-  }
+  AtomicFile file(path);
+  file.write(bytes);
+  file.commit();
 }
 
 void write_labels(const std::filesystem::path& path, const std::vector<std::int32_t>& labels) {
-  std::string out;
-  out.reserve(labels.size() * 3);
+  AtomicFile file(path);
+  io_detail::ByteSink sink([&](std::string_view bytes) { file.write(bytes); });
+  std::string& out = sink.out();
+  sink.reserve(labels.size() * 3);
   for (std::int32_t l : labels) {
     io_detail::append_number(out, std::int64_t{l});
     out += '\n';
+    sink.record_done();
   }
-  write_file_atomic(path, out);
+  sink.finish();
+  file.commit();
 }
 
 std::vector<std::int32_t> read_labels(const std::filesystem::path& path) {

@@ -4,8 +4,10 @@
 #include <rugosa/errors.hpp>
 #include <rugosa/io.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -163,10 +165,41 @@ MeshFile read_obj(std::string_view bytes, const std::string& name, const ReadOpt
 MeshFile read_ply(std::string_view bytes, const std::string& name, const ReadOptions& options);
 MeshFile read_stl(std::string_view bytes, const std::string& name, const ReadOptions& options);
 
-std::string encode_off(const TriangleMesh& mesh, const MeshAttributes& attributes);
-std::string encode_obj(const TriangleMesh& mesh, const MeshAttributes& attributes);
-std::string encode_ply(const TriangleMesh& mesh, const MeshAttributes& attributes, const WriteOptions& options);
-std::string encode_stl(const TriangleMesh& mesh, const WriteOptions& options);
+// Where a writer's bytes go: kept in one string (encode_mesh), or drained every kChunk bytes (write_mesh), so that
+// writing a large mesh needs a 1 MiB buffer, not the whole file in memory.
+class ByteSink {
+ public:
+  using Drain = std::function<void(std::string_view)>;
+  explicit ByteSink(Drain drain = {}) : drain_(std::move(drain)) {}
+  std::string& out() { return out_; }
+  // The whole output will be about `total` bytes.
+  void reserve(std::size_t total) { out_.reserve(drain_ ? std::min(total, kChunk + 4096) : total); }
+  // Called between records: drains the buffer once it is full.
+  void record_done() {
+    if (drain_ && out_.size() >= kChunk) {
+      drain_(out_);
+      out_.clear();
+    }
+  }
+  // Drains what is left; returns the bytes when there is no drain.
+  std::string finish() {
+    if (drain_) {
+      drain_(out_);
+      out_.clear();
+    }
+    return std::move(out_);
+  }
+
+ private:
+  static constexpr std::size_t kChunk = std::size_t{1} << 20;
+  Drain drain_;
+  std::string out_;
+};
+
+void encode_off(ByteSink& sink, const TriangleMesh& mesh, const MeshAttributes& attributes);
+void encode_obj(ByteSink& sink, const TriangleMesh& mesh, const MeshAttributes& attributes);
+void encode_ply(ByteSink& sink, const TriangleMesh& mesh, const MeshAttributes& attributes, const WriteOptions& options);
+void encode_stl(ByteSink& sink, const TriangleMesh& mesh, const WriteOptions& options);
 
 // Appends the shortest decimal that reads back as the same value.
 inline void append_number(std::string& out, double v) {

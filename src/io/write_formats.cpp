@@ -31,9 +31,9 @@ void put(std::string& out, T v) {
 
 }  // namespace
 
-std::string encode_off(const TriangleMesh& mesh, const MeshAttributes& a) {
-  std::string out;
-  out.reserve(mesh.num_vertices() * 60 + mesh.num_faces() * 24 + 64);
+void encode_off(ByteSink& sink, const TriangleMesh& mesh, const MeshAttributes& a) {
+  std::string& out = sink.out();
+  sink.reserve(mesh.num_vertices() * 60 + mesh.num_faces() * 24 + 64);
   const bool vc = !a.vertex_colors.empty(), fc = !a.face_colors.empty();
   out += vc ? "COFF\n" : "OFF\n";
   append_number(out, std::uint64_t{mesh.num_vertices()});
@@ -47,6 +47,7 @@ std::string encode_off(const TriangleMesh& mesh, const MeshAttributes& a) {
       out += " 255";
     }
     out += '\n';
+    sink.record_done();
   }
   for (Index f = 0; f < mesh.num_faces(); ++f) {
     out += '3';
@@ -56,13 +57,13 @@ std::string encode_off(const TriangleMesh& mesh, const MeshAttributes& a) {
     }
     if (fc) append_rgb(out, a.face_colors[f]);
     out += '\n';
+    sink.record_done();
   }
-  return out;
 }
 
-std::string encode_obj(const TriangleMesh& mesh, const MeshAttributes& a) {
-  std::string out;
-  out.reserve(mesh.num_vertices() * 60 + mesh.num_faces() * 24 + 64);
+void encode_obj(ByteSink& sink, const TriangleMesh& mesh, const MeshAttributes& a) {
+  std::string& out = sink.out();
+  sink.reserve(mesh.num_vertices() * 60 + mesh.num_faces() * 24 + 64);
   out += "# written by rugosa\n";
   const bool vc = !a.vertex_colors.empty();
   for (Index v = 0; v < mesh.num_vertices(); ++v) {
@@ -74,6 +75,7 @@ std::string encode_obj(const TriangleMesh& mesh, const MeshAttributes& a) {
         append_number(out, a.vertex_colors[v][k] / 255.0);
       }
     out += '\n';
+    sink.record_done();
   }
   for (const Triangle& t : mesh.triangles) {
     out += 'f';
@@ -82,15 +84,16 @@ std::string encode_obj(const TriangleMesh& mesh, const MeshAttributes& a) {
       append_number(out, std::uint64_t{v} + 1);
     }
     out += '\n';
+    sink.record_done();
   }
-  return out;
 }
 
-std::string encode_ply(const TriangleMesh& mesh, const MeshAttributes& a, const WriteOptions& options) {
+void encode_ply(ByteSink& sink, const TriangleMesh& mesh, const MeshAttributes& a, const WriteOptions& options) {
   static_assert(std::endian::native == std::endian::little, "the binary PLY writer assumes a little-endian host");
   const bool binary = options.binary;
   const bool single = options.precision == Precision::Float32;
-  std::string out = "ply\n";
+  std::string& out = sink.out();
+  out += "ply\n";
   out += binary ? "format binary_little_endian 1.0\n" : "format ascii 1.0\n";
   out += "comment written by rugosa\n";
   out += "element vertex " + std::to_string(mesh.num_vertices()) + "\n";
@@ -109,7 +112,7 @@ std::string encode_ply(const TriangleMesh& mesh, const MeshAttributes& a, const 
   const std::size_t vbytes =
       (single ? 12 : 24) + 3 * !a.vertex_colors.empty() + 4 * (a.vertex_scalars.size() + a.vertex_integers.size());
   const std::size_t fbytes = 13 + 3 * !a.face_colors.empty() + 4 * (a.face_integers.size() + a.face_scalars.size());
-  out.reserve(out.size() + (binary ? 1 : 3) * (mesh.num_vertices() * vbytes + mesh.num_faces() * fbytes));
+  sink.reserve(out.size() + (binary ? 1 : 3) * (mesh.num_vertices() * vbytes + mesh.num_faces() * fbytes));
   auto scalar = [&](double v) {
     if (binary)
       put(out, static_cast<float>(v));
@@ -144,6 +147,7 @@ std::string encode_ply(const TriangleMesh& mesh, const MeshAttributes& a, const 
     for (const auto& s : a.vertex_scalars) scalar(s.values[v]);
     for (const auto& s : a.vertex_integers) integer(s.values[v]);
     if (!binary) out += '\n';
+    sink.record_done();
   }
   for (Index f = 0; f < mesh.num_faces(); ++f) {
     const Triangle& t = mesh.triangles[f];
@@ -166,28 +170,29 @@ std::string encode_ply(const TriangleMesh& mesh, const MeshAttributes& a, const 
     }
     for (const auto& s : a.face_scalars) scalar(s.values[f]);
     if (!binary) out += '\n';
+    sink.record_done();
   }
-  return out;
 }
 
-std::string encode_stl(const TriangleMesh& mesh, const WriteOptions& options) {
-  std::string out;
+void encode_stl(ByteSink& sink, const TriangleMesh& mesh, const WriteOptions& options) {
+  std::string& out = sink.out();
   if (options.binary) {
     out.assign(80, '\0');
     const char title[] = "binary STL written by rugosa";
     std::memcpy(out.data(), title, sizeof title - 1);
     put(out, static_cast<std::uint32_t>(mesh.num_faces()));
-    out.reserve(84 + 50 * std::size_t{mesh.num_faces()});
+    sink.reserve(84 + 50 * std::size_t{mesh.num_faces()});
     for (Index f = 0; f < mesh.num_faces(); ++f) {
       const Vec3 n = face_normal(mesh, f);
       for (int c = 0; c < 3; ++c) put(out, static_cast<float>(n[c]));
       for (Index v : mesh.triangles[f])
         for (int c = 0; c < 3; ++c) put(out, static_cast<float>(mesh.positions[v][c]));
       put(out, std::uint16_t{0});
+      sink.record_done();
     }
-    return out;
+    return;
   }
-  out = "solid rugosa\n";
+  out += "solid rugosa\n";
   for (Index f = 0; f < mesh.num_faces(); ++f) {
     out += "facet normal ";
     append_vec(out, face_normal(mesh, f));
@@ -198,9 +203,9 @@ std::string encode_stl(const TriangleMesh& mesh, const WriteOptions& options) {
       out += '\n';
     }
     out += "endloop\nendfacet\n";
+    sink.record_done();
   }
   out += "endsolid rugosa\n";
-  return out;
 }
 
 }  // namespace rugosa::io_detail
