@@ -63,9 +63,12 @@ void run_segment(const SegmentSettings& s) {
   // With --remesh the pipeline runs on a semi-regular remeshing, and the labels come back to the original.
   // Without, segment() checks that the mesh is manifold, on the half-edges its hierarchy recovery builds.
   std::optional<RemeshResult> remeshed;
+  double seconds_remesh = 0;
   if (s.remesh) {
+    const auto t0 = std::chrono::steady_clock::now();
     require_manifold(file.mesh, s.mesh);
     remeshed = remesh_with_progress(file.mesh, s.mesh, {.levels = s.remesh_levels, .base_faces = s.base_faces});
+    seconds_remesh = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   const TriangleMesh& mesh = remeshed ? remeshed->mesh : file.mesh;
   SegmentOptions o;
@@ -106,6 +109,7 @@ void run_segment(const SegmentSettings& s) {
   if (!have_color_level) color_level = seg.levels.back().level;
 
   write_folder(s.dir, [&](const std::filesystem::path& tmp) {
+    const auto write_start = std::chrono::steady_clock::now();
     nlohmann::ordered_json summary;
     summary["input"] = s.mesh;
     summary["faces"] = mesh.num_faces();
@@ -121,6 +125,7 @@ void run_segment(const SegmentSettings& s) {
                              {"merge_descriptor", s.merge_descriptor}, {"seed", s.seed},
                              {"color_level", color_level}};
     summary["seconds"] = {{"read", seconds_read}, {"hierarchy", seg.seconds_hierarchy}, {"analysis", seg.seconds_analysis}};
+    if (remeshed) summary["seconds"]["remesh"] = seconds_remesh;
     nlohmann::ordered_json levels = nlohmann::ordered_json::array();
     for (const LevelSegmentation& L : seg.levels) {
       const std::filesystem::path ldir = tmp / fmt::format("level{}", L.level);
@@ -183,7 +188,10 @@ void run_segment(const SegmentSettings& s) {
         std::fprintf(stderr, "rugosa: level %d: %d clusters, %d regions\n", L.level, L.clustering.count, R);
     }
     summary["levels"] = levels;
-    summary["seconds"]["total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    // Everything done in the output folder: region statistics, colours and every file but summary.json.
+    const auto now = std::chrono::steady_clock::now();
+    summary["seconds"]["write"] = std::chrono::duration<double>(now - write_start).count();
+    summary["seconds"]["total"] = std::chrono::duration<double>(now - start).count();
     write_file_atomic(tmp / "summary.json", summary.dump(2) + "\n");
     if (s.report) write_report(tmp, {.up = s.up});
   });

@@ -322,6 +322,14 @@ TEST_F(Cli, SegmentWritesEveryLevelAndTheInputColoured) {
   EXPECT_EQ(summary["parameters"]["regions"], 3);
   EXPECT_EQ(summary["parameters"]["color_level"], 2);  // J - 2, the paper's choice
   EXPECT_EQ(summary["parameters"]["merge_descriptor"], "roughness");
+  // Every stage's time; together they take no longer than the whole run (the per-level stages come on top).
+  double stages = 0;
+  for (const char* stage : {"read", "hierarchy", "analysis", "write"}) {
+    ASSERT_TRUE(summary["seconds"].contains(stage)) << stage;
+    EXPECT_GE(summary["seconds"][stage].get<double>(), 0.0) << stage;
+    stages += summary["seconds"][stage].get<double>();
+  }
+  EXPECT_LE(stages, summary["seconds"]["total"].get<double>());
   ASSERT_EQ(summary["levels"].size(), 4u);
   const auto input = rugosa::read_mesh(mesh).mesh;
   for (int j = 0; j < 4; ++j) {
