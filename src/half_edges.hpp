@@ -23,8 +23,20 @@ constexpr Index kSameWay = Index{1} << 31;
 /// Meshes up to this many faces keep half-edge ids (3 f + k) below kSameWay.
 constexpr Index kMaxPairedFaces = (kSameWay - 1) / 3;
 
+/// The next and the previous half-edge of h's face (half-edge h = 3 f + k).
+inline Index next_half(Index h) { return h % 3 == 2 ? h - 2 : h + 1; }
+inline Index prev_half(Index h) { return h % 3 == 0 ? h + 2 : h - 1; }
+
+/// True when every index is below nv and no face repeats a vertex: what pair_half_edges needs, checked cheaply.
+inline bool proper_faces(std::span<const Triangle> tris, Index nv) {
+  return std::all_of(tris.begin(), tris.end(), [nv](const Triangle& t) {
+    return t[0] < nv && t[1] < nv && t[2] < nv && t[0] != t[1] && t[1] != t[2] && t[2] != t[0];
+  });
+}
+
 /// Where pair_half_edges found an edge with more than two half-edges (at most one per half of the vertices).
 using CrowdedEdges = std::array<std::array<Index, 2>, 2>;
+inline bool any_crowded(const CrowdedEdges& c) { return c[0][0] != kInvalidIndex || c[1][0] != kInvalidIndex; }
 
 /// Half-edge h = 3 f + k runs from tris[f][k] to tris[f][(k + 1) % 3]. Calls pair(h, t) and pair(t, h) for the two
 /// half-edges of every edge that has exactly two, with kSameWay or-ed into the second argument when they run the
@@ -100,9 +112,7 @@ CrowdedEdges pair_half_edges(std::span<const Triangle> tris, Index nv, std::span
 template <typename Twin, typename From>
 bool single_oriented_fans(Index n_half, Index nv, std::span<const Index> corners_at, Twin twin, From from) {
   constexpr Index kNoTwin = kInvalidIndex;
-  const auto next = [](Index h) { return h % 3 == 2 ? h - 2 : h + 1; };
-  const auto prev = [](Index h) { return h % 3 == 0 ? h + 2 : h - 1; };
-  const auto opposite = [&](Index h) { return from(prev(h)); };  // the face's vertex off half-edge h
+  const auto opposite = [&](Index h) { return from(prev_half(h)); };  // the face's vertex off half-edge h
   // One corner per vertex starts its walk (any one: the two threads may race to write it).
   std::vector<Index> first_corner(nv, kInvalidIndex);
   for_two_halves(n_half, Index{1} << 18, [&](std::size_t first, std::size_t last) {
@@ -141,7 +151,7 @@ bool single_oriented_fans(Index n_half, Index nv, std::span<const Index> corners
           continue;
         }
         if (w.forwards) {  // across the half-edge coming into the vertex
-          const Index in = prev(w.at), t = twin(in);
+          const Index in = prev_half(w.at), t = twin(in);
           if (t == kNoTwin) {
             w.forwards = false;  // open fan: go back from the start to the boundary's other side
             w.at = w.start;
@@ -160,7 +170,7 @@ bool single_oriented_fans(Index n_half, Index nv, std::span<const Index> corners
           } else if (!crossable(w.at, t)) {
             finish(w, false);
           } else {
-            w.at = next(t);
+            w.at = next_half(t);
             if (++w.seen > corners_at[from(w.start)]) finish(w, false);
           }
         }

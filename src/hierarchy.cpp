@@ -41,8 +41,8 @@ constexpr Index kNoTwin = kInvalidIndex;
 constexpr Index kFlipped = detail::kSameWay;
 constexpr Index kMaxFaces = detail::kMaxPairedFaces;  // half-edge ids stay below the flag bit
 
-Index next_half(Index h) { return h % 3 == 2 ? h - 2 : h + 1; }
-Index prev_half(Index h) { return h % 3 == 0 ? h + 2 : h - 1; }
+using detail::next_half;
+using detail::prev_half;
 
 // A face of a level during recovery, in input vertex ids, with everything the crawl reads and writes of it in
 // one half cache line: on a shuffled mesh each face costs one miss, not three.
@@ -78,7 +78,7 @@ std::vector<Face> input_faces(std::span<const Triangle> tris, Index nv, VertexFa
   facts.boundary.assign(nv, 0);
   const detail::CrowdedEdges crowded =
       detail::pair_half_edges(tris, nv, facts.faces, [&](Index h, Index t) { faces[h / 3].twin[h % 3] = t; });
-  if (crowded[0][0] != kInvalidIndex || crowded[1][0] != kInvalidIndex) return {};
+  if (detail::any_crowded(crowded)) return {};
   for (const Face& face : faces)
     for (int k = 0; k < 3; ++k)
       if (face.twin[k] == kNoTwin) facts.boundary[face.tri[k]] = facts.boundary[face.tri[(k + 1) % 3]] = 1;
@@ -494,9 +494,7 @@ SubdivisionHierarchy recover_hierarchy(const TriangleMesh& mesh, const Hierarchy
     throw MeshError(fmt::format("{} faces are more than hierarchy recovery handles ({})", mesh.num_faces(), kMaxFaces));
   // The manifold test runs on the twins that recovery builds anyway; validate() only for a mesh it cannot clear.
   const Index nv = mesh.num_vertices();
-  bool clear = std::all_of(mesh.triangles.begin(), mesh.triangles.end(), [&](const Triangle& t) {
-    return t[0] < nv && t[1] < nv && t[2] < nv && t[0] != t[1] && t[1] != t[2] && t[2] != t[0];
-  });
+  bool clear = detail::proper_faces(mesh.triangles, nv);
   VertexFacts facts;
   std::vector<Face> faces;
   if (clear) faces = input_faces(mesh.triangles, nv, facts);

@@ -2,7 +2,6 @@
 
 #include "half_edges.hpp"
 #include "manifold_check.hpp"
-#include "parallel.hpp"
 
 #include <rugosa/errors.hpp>
 #include <rugosa/topology.hpp>
@@ -62,16 +61,13 @@ namespace detail {
 
 bool clearly_manifold(const TriangleMesh& mesh) {
   const Index nv = mesh.num_vertices(), nf = mesh.num_faces();
-  if (nf > detail::kMaxPairedFaces) return false;
-  for (const Triangle& t : mesh.triangles)
-    if (t[0] >= nv || t[1] >= nv || t[2] >= nv || is_degenerate(t)) return false;
+  if (nf > kMaxPairedFaces || !proper_faces(mesh.triangles, nv)) return false;
   for (const Vec3& p : mesh.positions)
     if (!p.allFinite()) return false;
   std::vector<Index> twin(std::size_t{3} * nf, kInvalidIndex), corners_at(nv);
-  const detail::CrowdedEdges crowded =
-      detail::pair_half_edges(mesh.triangles, nv, corners_at, [&](Index h, Index t) { twin[h] = t; });
-  if (crowded[0][0] != kInvalidIndex || crowded[1][0] != kInvalidIndex) return false;
-  return detail::single_oriented_fans(
+  if (any_crowded(pair_half_edges(mesh.triangles, nv, corners_at, [&](Index h, Index t) { twin[h] = t; })))
+    return false;
+  return single_oriented_fans(
       3 * nf, nv, corners_at, [&](Index h) { return twin[h]; }, [&](Index h) { return mesh.triangles[h / 3][h % 3]; });
 }
 
