@@ -173,8 +173,8 @@ MeshFile read_mesh(const std::filesystem::path& path, const ReadOptions& options
 
 namespace {
 
-void encode_into(io_detail::ByteSink& sink, const TriangleMesh& mesh, MeshFormat format,
-                 const MeshAttributes& attributes, const WriteOptions& options) {
+// \throw InvalidArgument when an attribute does not have one entry per vertex or face.
+void check_attributes(const TriangleMesh& mesh, const MeshAttributes& attributes) {
   auto check = [](std::size_t got, std::size_t want, const std::string& what) {
     if (got != 0 && got != want)
       throw InvalidArgument(fmt::format("{} has {} entries, expected {}", what, got, want));
@@ -185,6 +185,10 @@ void encode_into(io_detail::ByteSink& sink, const TriangleMesh& mesh, MeshFormat
   for (const auto& s : attributes.vertex_integers) check(s.values.size(), mesh.num_vertices(), "vertex " + s.name);
   for (const auto& s : attributes.face_scalars) check(s.values.size(), mesh.num_faces(), "face " + s.name);
   for (const auto& s : attributes.face_integers) check(s.values.size(), mesh.num_faces(), "face " + s.name);
+}
+
+void encode_into(io_detail::ByteSink& sink, const TriangleMesh& mesh, MeshFormat format,
+                 const MeshAttributes& attributes, const WriteOptions& options) {
   switch (format) {
     case MeshFormat::Off: return io_detail::encode_off(sink, mesh, attributes);
     case MeshFormat::Obj: return io_detail::encode_obj(sink, mesh, attributes);
@@ -243,6 +247,7 @@ class AtomicFile {
 
 std::string encode_mesh(const TriangleMesh& mesh, MeshFormat format, const MeshAttributes& attributes,
                         const WriteOptions& options) {
+  check_attributes(mesh, attributes);
   io_detail::ByteSink sink;
   encode_into(sink, mesh, format, attributes, options);
   return sink.finish();
@@ -253,6 +258,7 @@ void write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh, con
   const auto format = options.format ? options.format : format_from_extension(path);
   if (!format)
     throw InvalidArgument(fmt::format("{}: unknown output format (use .off, .obj, .ply or .stl)", path.string()));
+  check_attributes(mesh, attributes);  // before any file is made
   AtomicFile file(path);
   io_detail::ByteSink sink([&](std::string_view bytes) { file.write(bytes); });
   encode_into(sink, mesh, *format, attributes, options);
