@@ -53,16 +53,17 @@ void analysis(benchmark::State& state) {
 }
 BENCHMARK(analysis)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
-// The four wavelet measures on the edges of every level, per vertex, normalised (level adjacency given, as the
-// analysis is given its hierarchy).
+// The four wavelet measures on the edges of every level, per vertex, normalised, as level_roughness() makes them
+// (level adjacency given, as the analysis is given its hierarchy).
 void wavelet_measures_all_levels(benchmark::State& state) {
   const Data& d = data();
   for (auto _ : state) {
     for (int j = 0; j < d.hierarchy.depth(); ++j) {
       const WaveletEdgeMeasures w =
           wavelet_edge_measures(d.levels[j], d.topology[j], d.decomposition.coefficients[j], d.scale);
-      for (const auto* e : {&w.norm, &w.log_norm, &w.angle_half, &w.angle_full})
-        benchmark::DoNotOptimize(normalize_min_max(edge_to_vertex_mean(d.topology[j], *e)).data());
+      const std::span<const double> edge[] = {w.norm, w.log_norm, w.angle_half, w.angle_full};
+      for (const std::vector<double>& vertex : edge_to_vertex_means(d.topology[j], edge))
+        benchmark::DoNotOptimize(normalize_min_max(vertex).data());
     }
   }
 }
@@ -126,6 +127,7 @@ int main(int argc, char** argv) {
   return rugosa::bench::run_with_ratios(
       argc, argv,
       {{"wavelet_measures_all_levels", "analysis", "wavelet measures (all levels) / analysis (target <= 1)"},
+       {"libm_atan2_log1p", "rugosa_atan2_log1p", "glibc atan2 + log1p / rugosa's (one thread, SSE2)"},
        {"cgal_monge_jet_fitting_2ring", "curvature_one_ring", "CGAL jet fitting (2-ring) / rugosa 1-ring tensors (>= 10)"},
        {"cgal_monge_jet_fitting_2ring", "curvature_ball3", "CGAL jet fitting (2-ring) / rugosa ball-3 tensors"}});
 }

@@ -36,5 +36,10 @@ find_package(ZLIB REQUIRED)
 target_link_libraries(rugosa PUBLIC Eigen3::Eigen Threads::Threads PRIVATE fmt::fmt ZLIB::ZLIB
                       $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:rugosa_warnings>)
 set_target_properties(rugosa PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Without trapping floating-point operations, and with sqrt not setting errno, GCC may compute both sides of a
+# selection and call no library function, so the roughness measures' arithmetic loops vectorise
+# (src/fast_math.hpp); without contracted multiply-adds, their AVX2 and AVX-512 versions give the same bits as
+# the baseline. Results do not change: rugosa reads neither the FP flags nor errno.
+set_source_files_properties(roughness.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno;-ffp-contract=off")
 # CGAL's Garland-Heckbert quadrics use Eigen 4x4 matrices that GCC 12 wrongly thinks uninitialised.
 set_source_files_properties(remesh.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")

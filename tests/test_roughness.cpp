@@ -1,3 +1,4 @@
+#include "fast_math.hpp"
 #include "test_helpers.hpp"
 
 #include <rugosa/errors.hpp>
@@ -11,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
+#include <numbers>
 #include <numeric>
 #include <random>
 
@@ -186,4 +188,97 @@ TEST(Roughness, NamesAndLevels) {
   const std::vector<double> n = normalize_min_max(std::vector<double>{2, 4, 3});
   EXPECT_EQ(n, (std::vector<double>{0, 1, 0.5}));
   EXPECT_EQ(normalize_min_max(std::vector<double>{7, 7}), (std::vector<double>{0, 0}));
+}
+
+TEST(Roughness, FastLog1pAndAtan2AgreeWithLibm) {
+  // The measures' own log1p and atan2 (src/fast_math.hpp) against glibc's correctly rounded ones, in units in the
+  // last place of libm's value, over arguments spread across 70 (log1p) and 60 (atan2) binary orders.
+  auto ulps = [](double got, double want) {
+    if (got == want) return 0.0;
+    return std::fabs(got - want) / (std::nextafter(std::fabs(want), INFINITY) - std::fabs(want));
+  };
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> exponent(-60, 10), mantissa(1, 2), wide(-30, 30), unit(0, 1);
+  double worst_log = 0, worst_atan = 0;
+  for (int i = 0; i < 1000000; ++i) {
+    const double u = std::exp2(exponent(rng)) * mantissa(rng);
+    worst_log = std::max(worst_log, ulps(detail::log1p_nonnegative(u), std::log1p(u)));
+    const double y = std::exp2(wide(rng)) * unit(rng);
+    const double x = i % 2 ? std::exp2(wide(rng)) * unit(rng) : y * (0.3 + 3 * unit(rng));  // half near pi/4
+    worst_atan = std::max(worst_atan, ulps(detail::atan2_first_quadrant(y, x), std::atan2(y, x)));
+  }
+  EXPECT_LE(worst_log, 3.0);
+  EXPECT_LE(worst_atan, 3.0);
+  EXPECT_EQ(detail::log1p_nonnegative(0.0), 0.0);
+  EXPECT_EQ(detail::log1p_nonnegative(1e-300), 1e-300);
+  EXPECT_NEAR(detail::log1p_nonnegative(1e300), std::log1p(1e300), 1e-13);
+  EXPECT_TRUE(std::isnan(detail::log1p_nonnegative(NAN)));
+  EXPECT_EQ(detail::atan2_first_quadrant(0.0, 0.0), 0.0);
+  EXPECT_EQ(detail::atan2_first_quadrant(0.0, 2.0), 0.0);
+  EXPECT_EQ(detail::atan2_first_quadrant(2.0, 0.0), std::numbers::pi / 2);
+  EXPECT_LE(ulps(detail::atan2_first_quadrant(3.0, 3.0), std::numbers::pi / 4), 1.0);
+}
+
+TEST(Roughness, WaveletEdgeMeasuresAgreeWithTheirDefinition) {
+  // The blocked, vectorised computation (whichever of its versions this processor runs) against the definitions
+  // of roughness.hpp written out with libm, edge by edge, on a patch with a boundary and on a closed sphere.
+  for (ExampleShape shape : {ExampleShape::Patch, ExampleShape::Sphere}) {
+    const Example ex = make_example(shape, {.levels = 4, .seed = 3});
+    const SubdivisionHierarchy h = recover_hierarchy(ex.mesh);
+    const WaveletDecomposition d = LiftingTransform(h).analyze(level_ordered_positions(h, ex.mesh));
+    const double scale = mean_half_edge_length(ex.mesh);
+    for (int j = 0; j < h.depth(); ++j) {
+      const TriangleMesh level{d.approximations[j], h.levels[j].triangles};
+      const MeshTopology topo = build_topology(level);
+      const WaveletEdgeMeasures w = wavelet_edge_measures(level, topo, d.coefficients[j], scale, 5.0);
+      std::size_t boundary = 0;
+      for (Index e = 0; e < topo.num_edges(); ++e) {
+        const Vec3& g = d.coefficients[j][e];
+        Vec3 normal = face_normal(level, topo.edge_faces[e][0]);
+        if (topo.edge_faces[e][1] != kInvalidIndex) {
+          normal += face_normal(level, topo.edge_faces[e][1]);
+        } else {
+          ++boundary;
+        }
+        // A coefficient below 1e-12 of the length scale has no direction: both angles are 0.
+        const double full = g.norm() > 1e-12 * scale ? std::atan2(g.cross(normal).norm(), g.dot(normal)) : 0.0;
+        ASSERT_NEAR(w.norm[e], g.norm() / scale, 1e-15 * (1 + g.norm() / scale)) << j << " " << e;
+        ASSERT_NEAR(w.log_norm[e], std::log1p(5.0 * g.norm() / scale), 1e-14) << j << " " << e;
+        ASSERT_NEAR(w.angle_full[e], full, 1e-12) << j << " " << e;
+        ASSERT_NEAR(w.angle_half[e], std::min(full, std::numbers::pi - full), 1e-12) << j << " " << e;
+      }
+      if (shape == ExampleShape::Patch) {
+        EXPECT_GT(boundary, 0u);
+      }
+    }
+  }
+}
+
+TEST(Roughness, VertexMeansOfSeveralListsEqualOneAtATime) {
+  // edge_to_vertex_means() scatters edge values to both ends in edge order; each vertex must get exactly (to the
+  // bit) the mean over its vertex_edges list, for one to five lists (its two threads take the lists by pairs).
+  const Example ex = make_example(ExampleShape::Torus, {.levels = 4, .seed = 5});
+  const MeshTopology topo = build_topology(ex.mesh);
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> value(-1, 1);
+  std::vector<std::vector<double>> lists(5, std::vector<double>(topo.num_edges()));
+  for (auto& l : lists)
+    for (double& x : l) x = value(rng);
+  for (std::size_t count = 1; count <= lists.size(); ++count) {
+    const std::vector<std::span<const double>> spans(lists.begin(), lists.begin() + static_cast<std::ptrdiff_t>(count));
+    const std::vector<std::vector<double>> means = edge_to_vertex_means(topo, spans);
+    ASSERT_EQ(means.size(), count);
+    for (std::size_t i = 0; i < count; ++i) {
+      ASSERT_EQ(means[i].size(), topo.num_vertices());
+      for (Index v = 0; v < topo.num_vertices(); ++v) {
+        double sum = 0;
+        for (Index e : topo.edges_of(v)) sum += lists[i][e];
+        ASSERT_EQ(means[i][v], sum / topo.valence(v)) << count << " " << i << " " << v;
+      }
+      EXPECT_EQ(edge_to_vertex_mean(topo, lists[i]), means[i]);
+    }
+  }
+  const std::vector<double> short_list(topo.num_edges() - 1, 0.0);
+  const std::span<const double> bad[] = {lists[0], short_list};
+  EXPECT_THROW(edge_to_vertex_means(topo, bad), InvalidArgument);
 }

@@ -44,13 +44,22 @@ struct WaveletEdgeMeasures {
 };
 
 /// Wavelet measures of level j. `level` is M^j (positions of its vertices), `coefficients` its #E_j details
-/// (edge e of build_topology(level)), `length_scale` the l above, `stretch` the s above.
+/// (edge e of build_topology(level)), `length_scale` the l above, `stretch` the s above. A coefficient shorter
+/// than 1e-12 l has no direction: both its angles are 0. log_norm and the angles are within a few ulp of what
+/// libm's log1p and atan2 give (rugosa computes them itself, vectorised; the same bits on every x86-64).
+/// \throw InvalidArgument for a coefficient count that is not the edge count, or l <= 0.
 WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshTopology& topology,
                                           std::span<const Vec3> coefficients, double length_scale,
                                           double stretch = 5.0);
 
 /// Mean over each vertex's edges of a per-edge value (0 for a vertex without edges).
+/// \throw InvalidArgument when `edge_values` does not have one value per edge.
 std::vector<double> edge_to_vertex_mean(const MeshTopology& topology, std::span<const double> edge_values);
+
+/// The same for several per-edge value lists at once (one pass over the edges for every two lists; two threads).
+/// \throw InvalidArgument when a value list does not have one value per edge.
+std::vector<std::vector<double>> edge_to_vertex_means(const MeshTopology& topology,
+                                                      std::span<const std::span<const double>> edge_values);
 
 /// Min-max scaling to [0, 1]; all zeros when the values are constant.
 std::vector<double> normalize_min_max(std::span<const double> values);
