@@ -66,7 +66,6 @@ void run_segment(const SegmentSettings& s) {
   double seconds_remesh = 0;
   if (s.remesh) {
     const auto t0 = std::chrono::steady_clock::now();
-    require_manifold(file.mesh, s.mesh);
     remeshed = remesh_with_progress(file.mesh, s.mesh, {.levels = s.remesh_levels, .base_faces = s.base_faces});
     seconds_remesh = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }

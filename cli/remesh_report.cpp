@@ -11,6 +11,8 @@
 namespace rugosa::cli {
 
 RemeshResult remesh_with_progress(const TriangleMesh& input, const std::string& source, RemeshOptions options) {
+  require_manifold(input, source);  // here, for a message with the file name; remesh() need not check again
+  options.check_manifold = false;
   if (input.num_faces() >= 20000) {
     const bool tty = isatty(fileno(stderr)) != 0;
     options.progress = [tty, last = -1, attempt = 1](double f) mutable {

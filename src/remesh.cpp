@@ -238,7 +238,7 @@ RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
     throw InvalidArgument(fmt::format("remeshing levels must be 1 to 8, not {}", options.levels));
   if (options.max_attempts < 1) throw InvalidArgument("remeshing needs at least one attempt");
   if (input.num_faces() == 0) throw MeshError("no faces to remesh");
-  require_manifold(input, "the mesh to remesh");
+  if (options.check_manifold) require_manifold(input, "the mesh to remesh");
   const Surface surface(input, true, true);
   if (options.base_faces > 0) return remesh_once(input, surface, options.base_faces, options);
   // Automatic base: a base too coarse for thin parts (an elephant's tusks, a dragon's claws) leaves them out, or

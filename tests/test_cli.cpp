@@ -101,6 +101,25 @@ TEST_F(Cli, BadCorpusGivesExitTwoOneLineAndNoOutput) {
   EXPECT_EQ(files, checked);
 }
 
+// remesh and segment --remesh check the mesh once, before remeshing, with the same message.
+TEST_F(Cli, RemeshRefusesNonManifoldMeshesWithTheConvertMessage) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"nonmanifold_edge.off", "not a manifold triangle mesh: edge (0, 1) is shared by 3 faces"},
+      {"nonmanifold_vertex.off", "not a manifold triangle mesh: vertex 0 joins separate fans of faces"},
+  };
+  for (const auto& [file, message] : cases) {
+    const fs::path in = kBad / file, out = dir_ / "remeshed.ply", folder = dir_ / "segmented";
+    for (const std::string& command : {"remesh \"" + in.string() + "\" -o \"" + out.string() + "\"",
+                                       "segment --remesh \"" + in.string() + "\" -o \"" + folder.string() + "\""}) {
+      const CliResult r = run(command);
+      EXPECT_EQ(r.code, 2) << command;
+      EXPECT_EQ(r.err, "rugosa: error: " + in.string() + ": " + message + "\n") << command;
+      EXPECT_FALSE(fs::exists(out)) << command;
+      EXPECT_FALSE(fs::exists(folder)) << command;
+    }
+  }
+}
+
 // segment leaves the manifold check to the library (on its hierarchy recovery's half-edges): same message.
 TEST_F(Cli, SegmentRefusesNonManifoldMeshesWithTheConvertMessage) {
   const std::pair<const char*, const char*> cases[] = {

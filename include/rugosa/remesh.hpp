@@ -24,6 +24,9 @@ struct RemeshOptions {
   /// Measure RemeshResult::quality (sampling both surfaces: about a third of the time on large outputs). Without
   /// it the quality stays zero and the automatic base makes one attempt.
   bool measure_quality = true;
+  /// Check that the input is a manifold mesh (require_manifold()). false skips it, for a mesh the caller has
+  /// checked (the CLI checks it itself, for a message that names the file).
+  bool check_manifold = true;
   /// Called with the fraction done of the current attempt, from 0 to 1 (for a progress bar); may be empty.
   std::function<void(double)> progress;
 };
