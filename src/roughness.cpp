@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 #include <fmt/format.h>
+#include <memory>
 #include <numbers>
 #include <utility>
 
@@ -48,6 +49,45 @@ void finish_edge_measures(std::size_t count, double inverse_scale, double factor
     const double inward = std::numbers::pi - half;
     angle_half[e] = half;
     angle_full[e] = along < 0 ? inward : half;
+  }
+}
+
+// Unit normals of `count` faces (zero for a degenerate face), from flat positions (x, y, z per vertex), into
+// flat normals. Indexed loads rather than pointers, so that GCC makes gathers of them.
+RUGOSA_WIDE_VECTORS
+void unit_face_normals(std::size_t count, const Index* __restrict corners, const double* __restrict positions,
+                       double* __restrict normals) {
+  for (std::size_t f = 0; f < count; ++f) {
+    const std::size_t a = 3 * std::size_t{corners[3 * f]}, b = 3 * std::size_t{corners[3 * f + 1]},
+                      c = 3 * std::size_t{corners[3 * f + 2]};
+    const double ux = positions[b] - positions[a], uy = positions[b + 1] - positions[a + 1],
+                 uz = positions[b + 2] - positions[a + 2];
+    const double vx = positions[c] - positions[a], vy = positions[c + 1] - positions[a + 1],
+                 vz = positions[c + 2] - positions[a + 2];
+    const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+    const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
+    const double inverse_any = 1.0 / len, inverse = len > 0.0 ? inverse_any : 0.0;  // one division, no branch
+    normals[3 * f] = nx * inverse;
+    normals[3 * f + 1] = ny * inverse;
+    normals[3 * f + 2] = nz * inverse;
+  }
+}
+
+// For `count` edges: |g|^2, g . n and |g x n|^2, with g the coefficient (flat) and n the sum of the unit normals
+// of the edge's two faces (`faces`, two per edge; a boundary edge's second face is a zero normal).
+RUGOSA_WIDE_VECTORS
+void edge_components(std::size_t count, const double* __restrict coefficients, const Index* __restrict faces,
+                     const double* __restrict normals, double* __restrict norm2, double* __restrict along,
+                     double* __restrict across2) {
+  for (std::size_t e = 0; e < count; ++e) {
+    const std::size_t f0 = 3 * std::size_t{faces[2 * e]}, f1 = 3 * std::size_t{faces[2 * e + 1]};
+    const double nx = normals[f0] + normals[f1], ny = normals[f0 + 1] + normals[f1 + 1],
+                 nz = normals[f0 + 2] + normals[f1 + 2];
+    const double gx = coefficients[3 * e], gy = coefficients[3 * e + 1], gz = coefficients[3 * e + 2];
+    const double cx = gy * nz - gz * ny, cy = gz * nx - gx * nz, cz = gx * ny - gy * nx;
+    norm2[e] = gx * gx + gy * gy + gz * gz;
+    along[e] = gx * nx + gy * ny + gz * nz;
+    across2[e] = cx * cx + cy * cy + cz * cz;
   }
 }
 
@@ -106,40 +146,40 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
   m.log_norm.resize(n);
   m.angle_half.resize(n);
   m.angle_full.resize(n);
-  std::vector<Vec3> face_normals(level.num_faces());  // each face serves three edges
-  detail::for_two_halves(face_normals.size(), kMinParallel, [&](std::size_t first, std::size_t last) {
-    for (std::size_t f = first; f < last; ++f) {  // face_normal(), with one division rather than three
-      constexpr std::size_t kAhead = 16;  // a face's vertices are far apart in memory: fetch them early
-      if (f + kAhead < last)
-        for (Index v : level.triangles[f + kAhead]) __builtin_prefetch(&level.positions[v]);
-      const Triangle& t = level.triangles[f];
-      const Vec3& a = level.positions[t[0]];
-      const Vec3 normal = (level.positions[t[1]] - a).cross(level.positions[t[2]] - a);
-      const double len = normal.norm(), inverse = len > 0.0 ? 1.0 / len : 0.0;
-      face_normals[f] = normal * inverse;
+  if (n == 0) return m;
+  // Unit face normals (each face serves three edges), flat, and a zero one after them that stands for the
+  // missing face of a boundary edge.
+  static_assert(sizeof(Triangle) == 3 * sizeof(Index) && sizeof(Vec3) == 3 * sizeof(double));
+  const std::size_t nf = level.num_faces();
+  std::vector<double> face_normals(3 * (nf + 1), 0.0);
+  detail::for_two_halves(nf, kMinParallel, [&](std::size_t first, std::size_t last) {
+    constexpr std::size_t kBlock = 256;  // the corners of a block's faces are fetched before the arithmetic
+    for (std::size_t begin = first; begin < last; begin += kBlock) {
+      const std::size_t count = std::min(begin + kBlock, last) - begin;
+      for (std::size_t f = begin; f < begin + count; ++f)
+        for (Index v : level.triangles[f]) __builtin_prefetch(&level.positions[v]);
+      unit_face_normals(count, level.triangles[begin].data(), level.positions.front().data(),
+                        face_normals.data() + 3 * begin);
     }
   });
   detail::for_two_halves(n, kMinParallel, [&](std::size_t first, std::size_t last) {
-    // In blocks that stay in the first-level cache: a gather pass that reads the coefficients and the face normals
-    // (scattered in memory), then the arithmetic, vectorised.
+    // In blocks that stay in the first-level cache: the faces of the block's edges (their normals fetched on the
+    // way: they lie far apart), the coefficient's components along and across the edge normal, the measures.
     constexpr std::size_t kBlock = 512;
+    std::array<Index, 2 * kBlock> faces;
     for (std::size_t begin = first; begin < last; begin += kBlock) {
-      const std::size_t end = std::min(begin + kBlock, last);
-      for (std::size_t e = begin; e < end; ++e) {
-        constexpr std::size_t kAhead = 16;  // the face normals of an edge are far apart: fetch them early
-        if (e + kAhead < last)
-          for (Index f : topo.edge_faces[e + kAhead])
-            if (f != kInvalidIndex) __builtin_prefetch(&face_normals[f]);
-        const Vec3& g = coefficients[e];
-        // The edge normal is the sum of the two unit face normals; its length does not change the angle.
-        Vec3 normal = face_normals[topo.edge_faces[e][0]];
-        if (topo.edge_faces[e][1] != kInvalidIndex) normal += face_normals[topo.edge_faces[e][1]];
-        // For the arithmetic: squared norm, component along the normal, squared component across it.
-        m.norm[e] = g.squaredNorm();
-        m.angle_half[e] = g.dot(normal);
-        m.angle_full[e] = g.cross(normal).squaredNorm();
+      const std::size_t count = std::min(begin + kBlock, last) - begin;
+      for (std::size_t i = 0; i < count; ++i) {
+        const auto [f0, f1] = topo.edge_faces[begin + i];
+        faces[2 * i] = f0;
+        faces[2 * i + 1] = f1 == kInvalidIndex ? static_cast<Index>(nf) : f1;
+        __builtin_prefetch(&face_normals[3 * std::size_t{faces[2 * i]}]);
+        __builtin_prefetch(&face_normals[3 * std::size_t{faces[2 * i + 1]}]);
       }
-      finish_edge_measures(end - begin, 1.0 / length_scale, stretch / length_scale, 1e-12 * length_scale,
+      // The edge normal is the sum of the two unit face normals; its length does not change the angle.
+      edge_components(count, coefficients[begin].data(), faces.data(), face_normals.data(), m.norm.data() + begin,
+                      m.angle_half.data() + begin, m.angle_full.data() + begin);
+      finish_edge_measures(count, 1.0 / length_scale, stretch / length_scale, 1e-12 * length_scale,
                            m.norm.data() + begin, m.log_norm.data() + begin, m.angle_half.data() + begin,
                            m.angle_full.data() + begin);
     }

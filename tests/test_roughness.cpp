@@ -254,6 +254,43 @@ TEST(Roughness, WaveletEdgeMeasuresAgreeWithTheirDefinition) {
   }
 }
 
+TEST(Roughness, WaveletEdgeMeasuresGiveTheBitsOfTheirScalarArithmetic) {
+  // roughness.hpp promises the same bits on every x86-64: the AVX-512 or AVX2 version this machine may run must
+  // give exactly what the same arithmetic gives in this file's baseline (SSE2, no fused multiply-add) code.
+  const Example ex = make_example(ExampleShape::Torus, {.levels = 4, .seed = 9});
+  const SubdivisionHierarchy h = recover_hierarchy(ex.mesh);
+  const WaveletDecomposition d = LiftingTransform(h).analyze(level_ordered_positions(h, ex.mesh));
+  const int j = h.depth() - 1;
+  const TriangleMesh level{d.approximations[j], h.levels[j].triangles};
+  const MeshTopology topo = build_topology(level);
+  const double scale = 0.37;
+  const WaveletEdgeMeasures w = wavelet_edge_measures(level, topo, d.coefficients[j], scale, 5.0);
+  auto unit_normal = [&](Index f) {
+    const Vec3 &a = level.positions[level.triangles[f][0]], &b = level.positions[level.triangles[f][1]],
+               &c = level.positions[level.triangles[f][2]];
+    const double ux = b.x() - a.x(), uy = b.y() - a.y(), uz = b.z() - a.z();
+    const double vx = c.x() - a.x(), vy = c.y() - a.y(), vz = c.z() - a.z();
+    const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+    const double len = std::sqrt(nx * nx + ny * ny + nz * nz), inverse = len > 0 ? 1.0 / len : 0.0;
+    return Vec3(nx * inverse, ny * inverse, nz * inverse);
+  };
+  for (Index e = 0; e < topo.num_edges(); ++e) {
+    const Vec3 n0 = unit_normal(topo.edge_faces[e][0]), n1 = unit_normal(topo.edge_faces[e][1]);
+    const double nx = n0.x() + n1.x(), ny = n0.y() + n1.y(), nz = n0.z() + n1.z();
+    const Vec3& g = d.coefficients[j][e];
+    const double cx = g.y() * nz - g.z() * ny, cy = g.z() * nx - g.x() * nz, cz = g.x() * ny - g.y() * nx;
+    const double len = std::sqrt(g.x() * g.x() + g.y() * g.y() + g.z() * g.z());
+    const bool directed = len > 1e-12 * scale;
+    const double along = directed ? g.x() * nx + g.y() * ny + g.z() * nz : 0.0;
+    const double across = directed ? std::sqrt(cx * cx + cy * cy + cz * cz) : 0.0;
+    const double half = detail::atan2_first_quadrant(across, std::fabs(along));
+    ASSERT_EQ(w.norm[e], len * (1.0 / scale)) << e;
+    ASSERT_EQ(w.log_norm[e], detail::log1p_nonnegative(5.0 / scale * len)) << e;
+    ASSERT_EQ(w.angle_half[e], half) << e;
+    ASSERT_EQ(w.angle_full[e], along < 0 ? std::numbers::pi - half : half) << e;
+  }
+}
+
 TEST(Roughness, VertexMeansOfSeveralListsEqualOneAtATime) {
   // edge_to_vertex_means() scatters edge values to both ends in edge order; each vertex must get exactly (to the
   // bit) the mean over its vertex_edges list, for one to five lists (its two threads take the lists by pairs).
