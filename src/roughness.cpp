@@ -276,14 +276,24 @@ LevelRoughness level_roughness(const SubdivisionHierarchy& h, const TriangleMesh
   out.vertex.resize(measures.size());
   std::vector<std::span<const double>> edge_values;
   std::vector<std::size_t> edge_columns;
+  // Values are moved out at their last use (curvature_deviation still needs the curvatures), copied before.
+  auto needed_later = [&](std::size_t i, Measure m) {
+    return std::find(measures.begin() + static_cast<std::ptrdiff_t>(i) + 1, measures.end(), m) != measures.end();
+  };
+  auto take = [&](std::vector<double>& values, std::size_t i) {
+    const bool later = needed_later(i, measures[i]) ||
+                       ((measures[i] == Measure::KMin || measures[i] == Measure::KMax) &&
+                        needed_later(i, Measure::CurvatureDeviation));
+    return later ? values : std::move(values);
+  };
   for (std::size_t i = 0; i < measures.size(); ++i) {
     switch (measures[i]) {
-      case Measure::Norm: out.edge[i] = w.norm; break;
-      case Measure::LogNorm: out.edge[i] = w.log_norm; break;
-      case Measure::AngleHalf: out.edge[i] = w.angle_half; break;
-      case Measure::AngleFull: out.edge[i] = w.angle_full; break;
-      case Measure::KMin: out.vertex[i] = k.kmin; break;
-      case Measure::KMax: out.vertex[i] = k.kmax; break;
+      case Measure::Norm: out.edge[i] = take(w.norm, i); break;
+      case Measure::LogNorm: out.edge[i] = take(w.log_norm, i); break;
+      case Measure::AngleHalf: out.edge[i] = take(w.angle_half, i); break;
+      case Measure::AngleFull: out.edge[i] = take(w.angle_full, i); break;
+      case Measure::KMin: out.vertex[i] = take(k.kmin, i); break;
+      case Measure::KMax: out.vertex[i] = take(k.kmax, i); break;
       case Measure::CurvatureDeviation: out.vertex[i] = curvature_deviation(out.mesh, topo, k, options.deviation); break;
       case Measure::SmoothingDifference: out.vertex[i] = smoothing_difference(out.mesh, topo, options.smoothing); break;
     }
