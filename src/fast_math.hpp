@@ -1,9 +1,10 @@
 #pragma once
 // log1p and the first-quadrant atan2 for the roughness measures' inner loops. glibc's correctly rounded atan2 and
 // log1p cost about 25 and 14 ns a call on this project's machines, most of the measures' time; these are a
-// division and a dozen multiply-adds without branches, so the compiler can vectorise the loops that call them.
+// division and a dozen multiply-adds without branches, so GCC vectorises the loops that call them when it may
+// evaluate both sides of a selection (-fno-trapping-math, as src/roughness.cpp is compiled).
 // Both stay within a few units in the last place of the exact value (tests/test_roughness.cpp compares them
-// with libm over millions of arguments).
+// with libm over a million arguments each). The coefficients come from tools/fit_fast_math.py.
 //
 // Range reductions (textbook):
 //   log(2^k m) = k ln 2 + 2 atanh(s), s = (m - 1)/(m + 1), m in [sqrt(1/2), sqrt(2)), so |s| <= 3 - 2 sqrt 2;
