@@ -28,11 +28,13 @@ const char* format_name(MeshFormat f) {
   return "?";
 }
 
-double mean_edge_length(const TriangleMesh& mesh, const MeshTopology& topo) {
-  if (topo.num_edges() == 0) return 0.0;
+// Over the distinct edges, numbered as build_topology() does (the edges alone: a third of its cost).
+double mean_edge_length(const TriangleMesh& mesh) {
+  const std::vector<std::array<Index, 2>> edges = number_edges(mesh.triangles, mesh.num_vertices()).edges;
+  if (edges.empty()) return 0.0;
   double sum = 0.0;
-  for (const auto& e : topo.edges) sum += (mesh.positions[e[0]] - mesh.positions[e[1]]).norm();
-  return sum / topo.num_edges();
+  for (const auto& e : edges) sum += (mesh.positions[e[0]] - mesh.positions[e[1]]).norm();
+  return sum / static_cast<double>(edges.size());
 }
 
 struct InfoSettings {
@@ -47,7 +49,7 @@ void run_info(const InfoSettings& s) {
   const TriangleMesh& mesh = file.mesh;
   const ValidationReport r = validate(mesh);
   const BoundingBox box = bounding_box(mesh);
-  const double mel = r.out_of_range_indices == 0 ? mean_edge_length(mesh, build_topology(mesh)) : 0.0;
+  const double mel = r.out_of_range_indices == 0 ? mean_edge_length(mesh) : 0.0;
   nlohmann::ordered_json j;
   j["file"] = s.mesh;
   j["format"] = format_name(file.format);
