@@ -12,7 +12,6 @@
 #include <array>
 #include <cmath>
 #include <fmt/format.h>
-#include <memory>
 #include <numbers>
 #include <utility>
 
@@ -271,7 +270,7 @@ LevelRoughness level_roughness(const SubdivisionHierarchy& h, const TriangleMesh
   if (need_wavelet) w = wavelet_edge_measures(out.mesh, topo, d.coefficients[j], length_scale, options.stretch);
   CurvatureTensors k;
   if (need_curvature) k = curvature_tensors(out.mesh, topo, options.curvature);
-  // Edge values first, so that the wavelet measures' vertex means take one pass over the adjacency.
+  // Edge values first, so that edge_to_vertex_means() makes the wavelet measures' vertex means together.
   out.edge.resize(measures.size());
   out.vertex.resize(measures.size());
   std::vector<std::span<const double>> edge_values;
