@@ -141,10 +141,10 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
   if (!(length_scale > 0)) throw InvalidArgument("the length scale must be positive");
   const std::size_t n = coefficients.size();
   WaveletEdgeMeasures m;
-  m.norm.resize(n);
-  m.log_norm.resize(n);
-  m.angle_half.resize(n);
-  m.angle_full.resize(n);
+  detail::run_two_parts(n >= kMinParallel, [&](int part) {  // the outputs are zeroed on both threads
+    for (std::vector<double>* v : part == 0 ? std::array{&m.norm, &m.log_norm} : std::array{&m.angle_half, &m.angle_full})
+      v->resize(n);
+  });
   if (n == 0) return m;
   // Unit face normals (each face serves three edges), flat, and a zero one after them that stands for the
   // missing face of a boundary edge.
@@ -203,13 +203,14 @@ std::vector<std::vector<double>> edge_to_vertex_means(const MeshTopology& topo,
   for (const std::span<const double>& v : values)
     if (v.size() != topo.num_edges())
       throw InvalidArgument(fmt::format("{} edge values for {} edges", v.size(), topo.num_edges()));
-  std::vector<std::vector<double>> out(values.size(), std::vector<double>(topo.num_vertices(), 0.0));
+  std::vector<std::vector<double>> out(values.size());
   // Each edge adds its value to both ends, in edge order: the reads are sequential, the smaller ends nearly so,
   // and each vertex sums its edges in the order of its list (vertex_edges is in edge order), as a gather would.
   // One thread per half of the value lists.
   const std::size_t half = (values.size() + 1) / 2;
   detail::run_two_parts(topo.num_edges() >= kMinParallel && values.size() > 1, [&](int part) {
     const std::size_t first = part == 0 ? 0 : half, last = part == 0 ? half : values.size();
+    for (std::size_t i = first; i < last; ++i) out[i].assign(topo.num_vertices(), 0.0);
     for (std::size_t i = first; i < last; i += 2) {  // two lists per pass over the edges
       const double* in0 = values[i].data();
       double* sum0 = out[i].data();
