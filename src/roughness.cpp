@@ -51,8 +51,9 @@ void finish_edge_measures(std::size_t count, double inverse_scale, double factor
   }
 }
 
-// Unit normals of `count` faces (zero for a degenerate face), from flat positions (x, y, z per vertex), into
-// flat normals. Indexed loads rather than pointers, so that GCC makes gathers of them.
+// face_normal() of `count` faces (zero for a degenerate face), from flat positions (x, y, z per vertex), into
+// flat normals, with one division rather than three. Indexed loads rather than pointers, so that GCC makes
+// gathers of them.
 RUGOSA_WIDE_VECTORS
 void unit_face_normals(std::size_t count, const Index* __restrict corners, const double* __restrict positions,
                        double* __restrict normals) {
@@ -211,26 +212,25 @@ std::vector<std::vector<double>> edge_to_vertex_means(const MeshTopology& topo,
   detail::run_two_parts(topo.num_edges() >= kMinParallel && values.size() > 1, [&](int part) {
     const std::size_t first = part == 0 ? 0 : half, last = part == 0 ? half : values.size();
     for (std::size_t i = first; i < last; ++i) out[i].assign(topo.num_vertices(), 0.0);
+    auto add_to_both_ends = [&](auto add) {
+      for (std::size_t e = 0; e < topo.edges.size(); ++e) {
+        const auto [a, b] = topo.edges[e];
+        add(a, e);
+        if (b != a) add(b, e);  // a degenerate face's edge is on its vertex's list once
+      }
+    };
     for (std::size_t i = first; i < last; i += 2) {  // two lists per pass over the edges
       const double* in0 = values[i].data();
       double* sum0 = out[i].data();
       if (i + 1 < last) {
         const double* in1 = values[i + 1].data();
         double* sum1 = out[i + 1].data();
-        for (std::size_t e = 0; e < topo.edges.size(); ++e) {
-          const auto [a, b] = topo.edges[e];
-          sum0[a] += in0[e];
-          sum1[a] += in1[e];
-          if (b == a) continue;  // a degenerate face's edge is on its vertex's list once
-          sum0[b] += in0[e];
-          sum1[b] += in1[e];
-        }
+        add_to_both_ends([&](Index v, std::size_t e) {
+          sum0[v] += in0[e];
+          sum1[v] += in1[e];
+        });
       } else {
-        for (std::size_t e = 0; e < topo.edges.size(); ++e) {
-          const auto [a, b] = topo.edges[e];
-          sum0[a] += in0[e];
-          if (b != a) sum0[b] += in0[e];
-        }
+        add_to_both_ends([&](Index v, std::size_t e) { sum0[v] += in0[e]; });
       }
     }
     for (std::size_t i = first; i < last; ++i)
