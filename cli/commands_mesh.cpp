@@ -14,6 +14,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 namespace rugosa::cli {
 namespace {
@@ -130,6 +131,7 @@ void run_info(const InfoSettings& s) {
 struct ConvertSettings {
   std::string input, output;
   bool ascii = false, single = false, triangulate = false, no_validate = false;
+  std::optional<std::uint32_t> shuffle_seed;
 };
 
 void run_convert(const ConvertSettings& s) {
@@ -138,7 +140,7 @@ void run_convert(const ConvertSettings& s) {
   WriteOptions w;
   w.binary = !s.ascii;
   w.precision = s.single ? Precision::Float32 : file.precision;
-  write_mesh(s.output, file.mesh, {}, w);
+  write_mesh(s.output, s.shuffle_seed ? shuffled(file.mesh, *s.shuffle_seed) : file.mesh, {}, w);
 }
 
 struct ExampleSettings {
@@ -218,6 +220,8 @@ void add_convert_command(CLI::App& app) {
   cmd->add_flag("--float", s->single, "Binary PLY coordinates as float32 (default: the input's precision)");
   cmd->add_flag("--triangulate", s->triangulate, "Fan-split convex polygons instead of rejecting them");
   cmd->add_flag("--no-validate", s->no_validate, "Convert even a non-manifold mesh");
+  cmd->add_option("--shuffle", s->shuffle_seed,
+                  "Write vertices and faces in a random order from this seed (each face from a random corner)");
   cmd->callback([s] { run_convert(*s); });
 }
 

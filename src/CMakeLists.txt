@@ -5,6 +5,7 @@ add_library(rugosa
   validation.cpp
   subdivision.cpp
   hierarchy.cpp
+  locality.cpp
   lifting.cpp
   wavelet_io.cpp
   roughness.cpp

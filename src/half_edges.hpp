@@ -1,8 +1,9 @@
 #pragma once
 // Pairing the half-edges of an indexed triangle mesh, for the passes that need twins but not the full
 // MeshTopology (hierarchy recovery, the manifold check): half-edges are bucketed on their smaller endpoint (a
-// counting sort), each half of the vertex range by its own thread, and each bucket (about 3 entries) is sorted by
-// insertion. Memory: 8 bytes per half-edge while pairing, nothing kept.
+// counting sort, each half of the faces by its own thread), and each bucket (about 3 entries) is sorted by
+// insertion, each half of the vertex range by its own thread. Memory while pairing: 8 bytes per half-edge and 20
+// per vertex, nothing kept.
 
 #include "parallel.hpp"
 
@@ -12,8 +13,10 @@
 #include <array>
 #include <atomic>
 #include <cassert>
+#include <memory>
 #include <numeric>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace rugosa::detail {
@@ -50,54 +53,70 @@ CrowdedEdges pair_half_edges(std::span<const Triangle> tris, Index nv, std::span
     Index hi;    // larger endpoint; the bucket is the smaller one
     Index half;  // half-edge id, | kSameWay when it runs from hi to the bucket's vertex
   };
+  struct Count {
+    Index bucket;  // half-edges whose smaller endpoint is the vertex, then the part's cursor into them
+    Index corner;  // faces at the vertex
+  };
   assert(corners_at.size() == nv && tris.size() <= kMaxPairedFaces);
   const Index nf = static_cast<Index>(tris.size());
   const bool parallel = nf >= (Index{1} << 16);
-  const Index split = parallel ? nv / 2 : nv;
   CrowdedEdges crowded{{{kInvalidIndex, kInvalidIndex}, {kInvalidIndex, kInvalidIndex}}};
+  // A counting sort of the half-edges on their smaller endpoint, each half of the faces counted and placed by its
+  // own thread (a bucket holds the first half's half-edges, then the second's: face order), then each half of
+  // the buckets sorted by its own thread.
+  auto faces_of = [nf](int part) { return std::array<Index, 2>{part == 0 ? 0 : nf / 2, part == 0 ? nf / 2 : nf}; };
+  std::array<std::vector<Count>, 2> counts;
   run_two_parts(parallel, [&](int part) {
-    const Index lo = part == 0 ? 0 : split, n = (part == 0 ? split : nv) - lo;
-    if (n == 0) return;
-    // Half-edges of the other part go to a dummy slot n instead of a branch: which part a half-edge belongs to is
-    // a coin toss that the branch predictor would lose half the time.
-    std::vector<Index> faces_at(std::size_t{n} + 1, 0), offsets(std::size_t{n} + 2, 0);
-    for (const Triangle& t : tris)
+    counts[part].assign(nv, Count{0, 0});
+    Count* c = counts[part].data();
+    const auto [first, last] = faces_of(part);
+    for (Index f = first; f < last; ++f) {
+      const Triangle& t = tris[f];
       for (int k = 0; k < 3; ++k) {
-        const Index v = t[k] - lo, m = std::min(t[k], t[(k + 1) % 3]) - lo;  // unsigned: below lo wraps above n
-        ++faces_at[v < n ? v : n];
-        ++offsets[(m < n ? m : n) + 1];
+        ++c[t[k]].corner;
+        ++c[std::min(t[k], t[(k + 1) % 3])].bucket;
       }
-    std::copy(faces_at.begin(), faces_at.end() - 1, corners_at.begin() + lo);
-    std::partial_sum(offsets.begin(), offsets.end() - 1, offsets.begin());
-    std::vector<Keyed> keys(std::size_t{offsets[n]} + 1);  // the last one takes the other part's writes
-    {
-      std::vector<Index> cursor(offsets.begin(), offsets.end() - 1);
-      for (Index f = 0; f < nf; ++f)
-        for (int k = 0; k < 3; ++k) {
-          const Index a = tris[f][k], b = tris[f][(k + 1) % 3];
-          const Index m = std::min(a, b) - lo;
-          const bool mine = m < n;
-          Index& at = cursor[mine ? m : n];
-          keys[at] = {std::max(a, b), (3 * f + static_cast<Index>(k)) | (a > b ? kSameWay : 0)};
-          at += mine;
-        }
     }
-    for (Index v = 0; v < n; ++v) {
-      Keyed* first = keys.data() + offsets[v];
-      Keyed* last = keys.data() + offsets[v + 1];
+  });
+  std::vector<Index> offsets(std::size_t{nv} + 1);
+  Index sum = 0;
+  for (Index v = 0; v < nv; ++v) {
+    Count &c0 = counts[0][v], &c1 = counts[1][v];
+    offsets[v] = sum;
+    corners_at[v] = c0.corner + c1.corner;
+    sum += std::exchange(c0.bucket, sum);
+    sum += std::exchange(c1.bucket, sum);
+  }
+  offsets[nv] = sum;
+  const auto keys = std::make_unique_for_overwrite<Keyed[]>(sum);
+  run_two_parts(parallel, [&](int part) {
+    Count* c = counts[part].data();
+    const auto [first, last] = faces_of(part);
+    for (Index f = first; f < last; ++f)
+      for (int k = 0; k < 3; ++k) {
+        const Index a = tris[f][k], b = tris[f][(k + 1) % 3];
+        keys[c[std::min(a, b)].bucket++] = {std::max(a, b), (3 * f + static_cast<Index>(k)) | (a > b ? kSameWay : 0)};
+      }
+  });
+  std::array<std::vector<Count>, 2>().swap(counts);
+  const Index split = parallel ? nv / 2 : nv;
+  run_two_parts(parallel, [&](int part) {
+    for (Index v = part == 0 ? 0 : split, end = part == 0 ? split : nv; v < end; ++v) {
+      Keyed* first = keys.get() + offsets[v];
+      Keyed* last = keys.get() + offsets[v + 1];
       for (Keyed* i = first + 1; i < last; ++i)
         for (Keyed* j = i; j > first && j->hi < (j - 1)->hi; --j) std::swap(*j, *(j - 1));
       for (Keyed* run = first; run != last;) {
-        Keyed* end = run + 1;
-        while (end != last && end->hi == run->hi) ++end;
-        if (end - run == 2) {
+        Keyed* run_end = run + 1;
+        while (run_end != last && run_end->hi == run->hi) ++run_end;
+        if (run_end - run == 2) {
           const Index same_way = (run[0].half ^ run[1].half) & kSameWay ? 0 : kSameWay;
           pair(run[0].half & ~kSameWay, (run[1].half & ~kSameWay) | same_way);
           pair(run[1].half & ~kSameWay, (run[0].half & ~kSameWay) | same_way);
-        } else if (end - run > 2 && crowded[part][0] == kInvalidIndex) {
-          crowded[part] = {lo + v, run->hi};
+        } else if (run_end - run > 2 && crowded[part][0] == kInvalidIndex) {
+          crowded[part] = {v, run->hi};
         }
-        run = end;
+        run = run_end;
       }
     }
   });

@@ -12,12 +12,17 @@
 // no face is both a centre and a corner, no vertex is both even (a corner's apex) and odd (a centre's vertex),
 // every odd vertex is regular, and the coarse faces found across each odd vertex agree on their shared edge.
 //
-// Speed: on a shuffled file every adjacency lookup is a cache miss, so each face keeps its vertices, the twins of
-// its half-edges (built by two threads) and its role in one half cache line, and the crawl first reads the
-// surroundings of a batch of centre faces (independent loads that the processor overlaps) before it decides on
-// them one by one. The coarse levels get their twins from the crawl itself: no level's adjacency is built twice.
+// Speed: on a shuffled file every adjacency lookup would be a cache miss, so such a file is first put in a local
+// order (faces and vertices along a space-filling curve, locality.hpp); the crawl takes its seeds in the input's
+// order and names input vertices, so the result is the same as in the input's order. Each face keeps its
+// vertices, the twins of its half-edges (built by two threads) and its role in one half cache line, and the crawl
+// first reads the surroundings of a batch of centre faces (independent loads that the processor overlaps) before
+// it decides on them one by one. The coarse levels get their twins from the crawl itself: no level's adjacency is
+// built twice.
 
 #include "half_edges.hpp"
+#include "hierarchy_internal.hpp"
+#include "locality.hpp"
 #include "parallel.hpp"
 
 #include <rugosa/errors.hpp>
@@ -65,8 +70,8 @@ struct VertexFacts {
 constexpr Index kUnvisited = kInvalidIndex;
 constexpr Index kCorner = kInvalidIndex - 1;
 
-// The input's faces with the twins of their half-edges, and its vertex facts; empty when an edge has more than two
-// faces.
+// The faces `tris` with the twins of their half-edges, and their vertex facts; empty when an edge has more than
+// two faces.
 std::vector<Face> input_faces(std::span<const Triangle> tris, Index nv, VertexFacts& facts) {
   const Index nf = static_cast<Index>(tris.size());
   std::vector<Face> faces(nf);
@@ -162,6 +167,7 @@ void survey(const LevelView& L, std::span<const Index> centres, Surroundings* ou
     for (int k = 0; k < 3; ++k) {
       const Rotation& r = rot[i][k];
       out[i].across[k] = r.half / 3;
+      __builtin_prefetch(&L[r.half / 3]);  // settle() reads its role: one miss per face, overlapped
       out[i].slot[k] = static_cast<std::uint8_t>(r.leaves ? r.half % 3 : next_half(r.half) % 3);
       out[i].flipped[k] = r.flipped;
     }
@@ -169,9 +175,12 @@ void survey(const LevelView& L, std::span<const Index> centres, Surroundings* ou
 
 class Crawler {
  public:
-  // `vclass` is scratch space of #V entries, all kUnclassified.
-  Crawler(LevelView fine, const VertexFacts& facts, std::vector<std::uint8_t>& vclass)
-      : fine_(fine), facts_(facts), vclass_(vclass) {}
+  // `vclass` is scratch space of #V entries, all kUnclassified. Fine face f and vertex v are face face_at[f] and
+  // vertex vertex_at[v] of the input (empty: f and v); the crawls take their seeds in the input's face order and
+  // failures name input vertices, so that the order of `fine` does not matter.
+  Crawler(LevelView fine, const VertexFacts& facts, std::vector<std::uint8_t>& vclass, std::span<const Index> face_at,
+          std::span<const Index> vertex_at)
+      : fine_(fine), facts_(facts), vclass_(vclass), face_at_(face_at), vertex_at_(vertex_at) {}
 
   // One level down on every component; false (with `reason`) if a component has none. `components` counts them.
   bool run(CoarseStep& out, std::string& reason, Index& components) {
@@ -184,7 +193,18 @@ class Crawler {
     out.children.reserve(nf / 4);
     out.odd.reserve(nf / 4);
     components = 0;
-    for (Index f = 0; f < nf; ++f) {
+    std::vector<Index> fine_face;  // face_at's inverse, made when a second seed is needed
+    for (Index i = 0; i < nf && 4 * out.faces.size() < nf; ++i) {
+      Index f = i;
+      if (!face_at_.empty() && i == 0) {
+        f = static_cast<Index>(std::find(face_at_.begin(), face_at_.end(), Index{0}) - face_at_.begin());
+      } else if (!face_at_.empty()) {
+        if (fine_face.empty()) {
+          fine_face.resize(nf);
+          for (Index g = 0; g < nf; ++g) fine_face[face_at_[g]] = g;
+        }
+        f = fine_face[i];
+      }
       if (fine_[f].role != kUnvisited) continue;  // a successful crawl covers its whole component
       bool found = crawl(f, out);
       for (int k = 0; k < 3 && !found; ++k)
@@ -304,28 +324,33 @@ class Crawler {
         comp.push_back((t & ~kFlipped) / 3);
       }
     if (comp.size() % 4 != 0) return fmt::format("a component has {} faces, not a multiple of 4", comp.size());
-    std::sort(comp.begin(), comp.end());
+    std::sort(comp.begin(), comp.end(), [&](Index a, Index b) { return input_face(a) < input_face(b); });
     for (Index f : comp)
       for (int k = 0; k < 3; ++k) {
         const Index a = fine_[f].tri[k], b = fine_[f].tri[(k + 1) % 3];
-        if (a < b && !facts_.regular(a) && !facts_.regular(b))
-          return fmt::format("vertices {} and {} are adjacent and both irregular (valences {} and {})", a, b,
-                             facts_.valence(a), facts_.valence(b));
+        if (input_vertex(a) < input_vertex(b) && !facts_.regular(a) && !facts_.regular(b))
+          return fmt::format("vertices {} and {} are adjacent and both irregular (valences {} and {})",
+                             input_vertex(a), input_vertex(b), facts_.valence(a), facts_.valence(b));
       }
     return "its faces do not group into quadrisected triangles";
   }
 
+  Index input_face(Index f) const { return face_at_.empty() ? f : face_at_[f]; }
+  Index input_vertex(Index v) const { return vertex_at_.empty() ? v : vertex_at_[v]; }
+
   LevelView fine_;
   const VertexFacts& facts_;
   std::vector<std::uint8_t>& vclass_;
+  std::span<const Index> face_at_, vertex_at_;
   std::vector<Index> queue_, touched_faces_, touched_vertices_;
   Index first_ = 0;  // the first coarse face of the current crawl
 };
 
 // The coarsening steps of `finest`, fine to coarse, and why they stopped. `components` is the number of
 // components the first step found (0 if it failed).
-std::vector<CoarseStep> coarsen_all(LevelView finest, const VertexFacts& facts, Index nv, int max_levels,
-                                    std::string& reason, Index& components) {
+// `finest` is in `order` (see Crawler); the steps are in input face and vertex ids.
+std::vector<CoarseStep> coarsen_all(LevelView finest, const detail::LocalOrder& order, const VertexFacts& facts,
+                                    Index nv, int max_levels, std::string& reason, Index& components) {
   std::vector<CoarseStep> steps;
   std::vector<std::uint8_t> vclass(nv, kUnclassified);
   reason.clear();
@@ -335,7 +360,9 @@ std::vector<CoarseStep> coarsen_all(LevelView finest, const VertexFacts& facts, 
     CoarseStep step;
     std::string why;
     Index found = 0;
-    if (!Crawler(level, facts, vclass).run(step, why, found)) {
+    // The coarse levels come out in crawl order, which does not depend on `order`; their vertices are in its ids.
+    const std::span<const Index> face_at = steps.empty() ? order.face_at : std::span<const Index>{};
+    if (!Crawler(level, facts, vclass, face_at, order.vertex_at).run(step, why, found)) {
       reason = steps.empty() ? why : "the base mesh is not subdivided: " + why;
       break;
     }
@@ -343,6 +370,18 @@ std::vector<CoarseStep> coarsen_all(LevelView finest, const VertexFacts& facts, 
     std::fill(vclass.begin(), vclass.end(), kUnclassified);
     steps.push_back(std::move(step));
     level = steps.back().faces;  // moving a step keeps its buffers
+  }
+  if (!order.empty() && !steps.empty()) {
+    for (auto& children : steps[0].children)  // the first step's children are input faces
+      for (Index& f : children) f = order.face_at[f];
+    for (CoarseStep& step : steps)
+      detail::for_two_halves(step.faces.size(), Index{1} << 14, [&](std::size_t first, std::size_t last) {
+        for (std::size_t r = first; r < last; ++r)
+          for (int k = 0; k < 3; ++k) {
+            step.faces[r].tri[k] = order.vertex_at[step.faces[r].tri[k]];
+            step.odd[r][k] = order.vertex_at[step.odd[r][k]];
+          }
+      });
   }
   return steps;
 }
@@ -353,7 +392,7 @@ int depth_of(std::span<const Triangle> tris, Index nv) {
   std::vector<Face> faces = input_faces(tris, nv, facts);
   std::string reason;
   Index components = 0;
-  return static_cast<int>(coarsen_all(faces, facts, nv, -1, reason, components).size());
+  return static_cast<int>(coarsen_all(faces, detail::LocalOrder{}, facts, nv, -1, reason, components).size());
 }
 
 // Each component's own depth, in the order of their first faces; `whole_depth` when there is one component.
@@ -490,14 +529,24 @@ void refuse_nonmanifold(const TriangleMesh& mesh) {
 }  // namespace
 
 SubdivisionHierarchy recover_hierarchy(const TriangleMesh& mesh, const HierarchyOptions& options) {
+  return detail::recover_hierarchy_ordered(mesh, options, true);
+}
+
+SubdivisionHierarchy detail::recover_hierarchy_ordered(const TriangleMesh& mesh, const HierarchyOptions& options,
+                                                       bool allow_local_order) {
   if (mesh.num_faces() > kMaxFaces)
     throw MeshError(fmt::format("{} faces are more than hierarchy recovery handles ({})", mesh.num_faces(), kMaxFaces));
   // The manifold test runs on the twins that recovery builds anyway; validate() only for a mesh it cannot clear.
   const Index nv = mesh.num_vertices();
   bool clear = detail::proper_faces(mesh.triangles, nv);
+  // A shuffled file is crawled in a local order (the same result, fewer cache misses); the seeds of the crawl
+  // follow the input's order, so the result is the same.
+  const detail::LocalOrder order =
+      clear && allow_local_order ? detail::local_order(mesh.triangles, mesh.positions) : detail::LocalOrder{};
+  const std::span<const Triangle> paired = order.empty() ? std::span<const Triangle>(mesh.triangles) : order.faces;
   VertexFacts facts;
   std::vector<Face> faces;
-  if (clear) faces = input_faces(mesh.triangles, nv, facts);
+  if (clear) faces = input_faces(paired, nv, facts);
   clear = clear && faces.size() == mesh.num_faces() &&
           (!options.check_manifold ||
            detail::single_oriented_fans(
@@ -505,13 +554,13 @@ SubdivisionHierarchy recover_hierarchy(const TriangleMesh& mesh, const Hierarchy
                [&](Index h) { return faces[h / 3].tri[h % 3]; }));
   if (!clear) {
     refuse_nonmanifold(mesh);  // returns for a mesh whose only fault is orientation
-    if (faces.size() != mesh.num_faces()) faces = input_faces(mesh.triangles, nv, facts);
+    if (faces.size() != mesh.num_faces()) faces = input_faces(paired, nv, facts);
   }
   const Index input_edges = edge_count(faces);
   SubdivisionHierarchy h;
   Index components = 0;
   std::vector<CoarseStep> steps =
-      coarsen_all(faces, facts, mesh.num_vertices(), options.max_levels, h.stop_reason, components);
+      coarsen_all(faces, order, facts, mesh.num_vertices(), options.max_levels, h.stop_reason, components);
   // Checked from the base up: a coarse mesh that is not valid ends the hierarchy just above it.
   for (std::string why; true;) {
     const int bad = build_canonical(h, mesh, steps, input_edges, why);

@@ -1,5 +1,9 @@
 #include <rugosa/mesh.hpp>
 
+#include <algorithm>
+#include <numeric>
+#include <random>
+
 namespace rugosa {
 
 BoundingBox bounding_box(const TriangleMesh& mesh) {
@@ -23,6 +27,29 @@ Vec3 face_normal(const TriangleMesh& mesh, Index f) {
   const Vec3 n = (mesh.positions[t[1]] - a).cross(mesh.positions[t[2]] - a);
   const double len = n.norm();
   return len > 0.0 ? Vec3(n / len) : Vec3::Zero();
+}
+
+TriangleMesh shuffled(const TriangleMesh& mesh, std::uint32_t seed, std::vector<Index>* new_vertex,
+                      std::vector<Index>* new_face) {
+  std::mt19937 rng(seed);
+  std::vector<Index> vertex(mesh.num_vertices()), face(mesh.num_faces());
+  std::iota(vertex.begin(), vertex.end(), Index{0});
+  std::iota(face.begin(), face.end(), Index{0});
+  std::shuffle(vertex.begin(), vertex.end(), rng);
+  std::shuffle(face.begin(), face.end(), rng);
+  TriangleMesh out;
+  out.positions.resize(mesh.num_vertices());
+  for (Index v = 0; v < mesh.num_vertices(); ++v) out.positions[vertex[v]] = mesh.positions[v];
+  out.triangles.resize(mesh.num_faces());
+  for (Index f = 0; f < mesh.num_faces(); ++f) {
+    const Triangle& t = mesh.triangles[f];
+    Triangle moved = {vertex[t[0]], vertex[t[1]], vertex[t[2]]};
+    std::rotate(moved.begin(), moved.begin() + rng() % 3, moved.end());
+    out.triangles[face[f]] = moved;
+  }
+  if (new_vertex) *new_vertex = std::move(vertex);
+  if (new_face) *new_face = std::move(face);
+  return out;
 }
 
 }  // namespace rugosa

@@ -3,8 +3,10 @@
 // in two parts, the second on its own thread. Small inputs stay on the calling thread, where a thread start
 // (tens of microseconds) would cost more than it saves.
 
+#include <cstdint>
 #include <exception>
 #include <thread>
+#include <vector>
 
 namespace rugosa::detail {
 
@@ -38,6 +40,29 @@ void run_two_parts(bool parallel, Part&& part) {
 template <typename Body>
 void for_two_halves(std::size_t n, std::size_t min_parallel, Body&& body) {
   run_two_parts(n >= min_parallel, [&](int part) { part == 0 ? body(std::size_t{0}, n / 2) : body(n / 2, n); });
+}
+
+/// A stable counting sort of items 0 .. n-1 into `buckets` buckets: calls place(i, slot) with every item's slot in
+/// bucket order (items of a bucket in their own order), two halves of the items on two threads when `parallel`.
+/// key(i) < buckets. Both are called from both threads. Memory: two counts per bucket.
+template <typename Key, typename Place>
+void counting_sort(std::size_t n, std::size_t buckets, bool parallel, Key key, Place place) {
+  std::vector<std::uint32_t> counts[2];
+  run_two_parts(parallel, [&](int part) {
+    counts[part].assign(buckets, 0);
+    for (std::size_t i = part == 0 ? 0 : n / 2, end = part == 0 ? n / 2 : n; i < end; ++i) ++counts[part][key(i)];
+  });
+  std::uint32_t sum = 0;  // each bucket holds the first half's items, then the second's
+  for (std::size_t b = 0; b < buckets; ++b) {
+    const std::uint32_t first = counts[0][b], second = counts[1][b];
+    counts[0][b] = sum;
+    counts[1][b] = sum + first;
+    sum += first + second;
+  }
+  run_two_parts(parallel, [&](int part) {
+    std::uint32_t* cursor = counts[part].data();
+    for (std::size_t i = part == 0 ? 0 : n / 2, end = part == 0 ? n / 2 : n; i < end; ++i) place(i, cursor[key(i)]++);
+  });
 }
 
 }  // namespace rugosa::detail

@@ -1,7 +1,11 @@
 // The command-line tool as a user meets it: exit codes, one-line messages, no partial output.
 
+#include "test_helpers.hpp"
+
 #include <rugosa/io.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -183,6 +187,29 @@ TEST_F(Cli, ConvertRoundTripThroughAllFormats) {
       const auto& q = last.positions[last.triangles[f][k]];
       EXPECT_LE((p - q).norm(), 1e-6 * std::max(1.0, p.norm()));
     }
+}
+
+TEST_F(Cli, ConvertShuffleChangesTheOrderOnly) {
+  const fs::path a = dir_ / "a.ply", b = dir_ / "b.off", c = dir_ / "c.off";
+  ASSERT_EQ(run("example torus --levels 3 -o \"" + a.string() + "\"").code, 0);
+  for (const fs::path& out : {b, c}) {
+    const CliResult r = run("convert \"" + a.string() + "\" --shuffle 9 -o \"" + out.string() + "\"");
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  auto bytes = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(bytes(b), bytes(c));  // the seed decides the order
+  // The same faces as position triples, in another order.
+  const auto ma = rugosa::read_mesh(a).mesh, mb = rugosa::read_mesh(b).mesh;
+  EXPECT_NE(ma.triangles, mb.triangles);
+  EXPECT_NE(ma.positions, mb.positions);
+  EXPECT_EQ(rugosa::test::face_set(ma), rugosa::test::face_set(mb));
+  const auto levels_a = nlohmann::json::parse(run("info --json \"" + a.string() + "\"").out)["levels"];
+  const auto levels_b = nlohmann::json::parse(run("info --json \"" + b.string() + "\"").out)["levels"];
+  EXPECT_EQ(levels_a.size(), 4u);
+  EXPECT_EQ(levels_a, levels_b);
 }
 
 TEST_F(Cli, InfoReportsSubdivisionLevels) {

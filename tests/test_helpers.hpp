@@ -34,28 +34,17 @@ inline TriangleMesh square() {
   return m;
 }
 
-// The same mesh with vertex order, face order and each face's starting corner shuffled (orientation kept).
-// vertex_perm[v] / face_perm[f] receive the new index of old vertex v / face f.
-inline TriangleMesh shuffled(const TriangleMesh& m, unsigned seed, std::vector<Index>* vertex_perm = nullptr,
-                             std::vector<Index>* face_perm = nullptr) {
-  std::mt19937 rng(seed);
-  std::vector<Index> vp(m.num_vertices()), fp(m.num_faces());
-  std::iota(vp.begin(), vp.end(), Index{0});
-  std::iota(fp.begin(), fp.end(), Index{0});
-  std::shuffle(vp.begin(), vp.end(), rng);
-  std::shuffle(fp.begin(), fp.end(), rng);
-  TriangleMesh out;
-  out.positions.resize(m.num_vertices());
-  for (Index v = 0; v < m.num_vertices(); ++v) out.positions[vp[v]] = m.positions[v];
-  out.triangles.resize(m.num_faces());
-  for (Index f = 0; f < m.num_faces(); ++f) {
-    Triangle t = {vp[m.triangles[f][0]], vp[m.triangles[f][1]], vp[m.triangles[f][2]]};
-    std::rotate(t.begin(), t.begin() + rng() % 3, t.end());
-    out.triangles[fp[f]] = t;
+// A mesh as a set of faces, each a rotation-normalised triple of positions: equal for equal meshes in any order.
+inline std::vector<std::array<std::array<double, 3>, 3>> face_set(const TriangleMesh& m) {
+  std::vector<std::array<std::array<double, 3>, 3>> faces;
+  for (const Triangle& t : m.triangles) {
+    std::array<std::array<double, 3>, 3> f;
+    for (int k = 0; k < 3; ++k) f[k] = {m.positions[t[k]].x(), m.positions[t[k]].y(), m.positions[t[k]].z()};
+    std::rotate(f.begin(), std::min_element(f.begin(), f.end()), f.end());
+    faces.push_back(f);
   }
-  if (vertex_perm) *vertex_perm = vp;
-  if (face_perm) *face_perm = fp;
-  return out;
+  std::sort(faces.begin(), faces.end());
+  return faces;
 }
 
 }  // namespace rugosa::test

@@ -1,3 +1,5 @@
+#include "hierarchy_internal.hpp"
+#include "locality.hpp"
 #include "test_helpers.hpp"
 
 #include <rugosa/errors.hpp>
@@ -8,6 +10,7 @@
 #include <rugosa/validation.hpp>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <gtest/gtest.h>
 #include <map>
@@ -18,20 +21,8 @@ using namespace rugosa;
 
 namespace {
 
-using test::shuffled;
+using test::face_set;
 
-// A mesh as a set of faces, each a rotation-normalised triple of positions: equal for equal meshes in any order.
-std::vector<std::array<std::array<double, 3>, 3>> face_set(const TriangleMesh& m) {
-  std::vector<std::array<std::array<double, 3>, 3>> faces;
-  for (const Triangle& t : m.triangles) {
-    std::array<std::array<double, 3>, 3> f;
-    for (int k = 0; k < 3; ++k) f[k] = {m.positions[t[k]].x(), m.positions[t[k]].y(), m.positions[t[k]].z()};
-    std::rotate(f.begin(), std::min_element(f.begin(), f.end()), f.end());
-    faces.push_back(f);
-  }
-  std::sort(faces.begin(), faces.end());
-  return faces;
-}
 
 // A fan of k triangles around a centre of valence k (open: the rim has valence 3).
 TriangleMesh fan(int k) {
@@ -93,7 +84,108 @@ void expect_consistent(const SubdivisionHierarchy& h, const TriangleMesh& mesh) 
   }
 }
 
+// Every field of two hierarchies is the same.
+void expect_identical(const SubdivisionHierarchy& a, const SubdivisionHierarchy& b) {
+  ASSERT_EQ(a.depth(), b.depth());
+  for (int j = 0; j <= a.depth(); ++j) {
+    EXPECT_EQ(a.levels[j].triangles, b.levels[j].triangles) << j;
+    EXPECT_EQ(a.levels[j].edges, b.levels[j].edges) << j;
+    EXPECT_EQ(a.levels[j].num_vertices, b.levels[j].num_vertices) << j;
+    EXPECT_EQ(a.levels[j].num_edges, b.levels[j].num_edges) << j;
+  }
+  EXPECT_EQ(a.vertex_order, b.vertex_order);
+  EXPECT_EQ(a.vertex_rank, b.vertex_rank);
+  EXPECT_EQ(a.face_order, b.face_order);
+  EXPECT_EQ(a.component_levels, b.component_levels);
+  EXPECT_EQ(a.stop_reason, b.stop_reason);
+}
+
+// Fraction of consecutive faces that share a vertex.
+double consecutive_sharing(const std::vector<Triangle>& tris) {
+  std::size_t sharing = 0;
+  for (std::size_t f = 0; f + 1 < tris.size(); ++f)
+    sharing += std::any_of(tris[f].begin(), tris[f].end(), [&](Index v) {
+      return std::count(tris[f + 1].begin(), tris[f + 1].end(), v) > 0;
+    });
+  return static_cast<double>(sharing) / static_cast<double>(tris.size() - 1);
+}
+
+// The mesh with the edge between faces f and the neighbour across f's first edge flipped: two vertices lose a
+// face, two gain one.
+TriangleMesh with_flipped_edge(TriangleMesh m, Index f) {
+  const Index a = m.triangles[f][0], b = m.triangles[f][1], c = m.triangles[f][2];
+  for (Index g = 0; g < m.num_faces(); ++g) {
+    Triangle& t = m.triangles[g];
+    for (int k = 0; k < 3; ++k)
+      if (t[k] == b && t[(k + 1) % 3] == a) {
+        const Index d = t[(k + 2) % 3];
+        m.triangles[f] = {a, d, c};
+        t = {d, b, c};
+        return m;
+      }
+  }
+  ADD_FAILURE() << "face " << f << " has no neighbour";
+  return m;
+}
+
 }  // namespace
+
+TEST(Hierarchy, LocalOrderIsAPermutationThatKeepsEveryFace) {
+  const TriangleMesh sphere = make_example(ExampleShape::Sphere, {.levels = 6}).mesh;  // 81,920 faces
+  EXPECT_TRUE(detail::local_order(sphere.triangles, sphere.positions).empty());  // written face by face
+  EXPECT_TRUE(detail::local_order(shuffled(make_example(ExampleShape::Sphere, {.levels = 4}).mesh, 1).triangles,
+                                  make_example(ExampleShape::Sphere, {.levels = 4}).mesh.positions)
+                  .empty());  // small
+  TriangleMesh mesh = shuffled(sphere, 5);
+  ASSERT_LT(consecutive_sharing(mesh.triangles), 0.01);
+  for (bool finite : {true, false}) {
+    if (!finite) mesh.positions.assign(mesh.num_vertices(), Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
+    const detail::LocalOrder order = detail::local_order(mesh.triangles, mesh.positions);
+    ASSERT_FALSE(order.empty());
+    ASSERT_EQ(order.face_at.size(), mesh.num_faces());
+    ASSERT_EQ(order.vertex_rank.size(), mesh.num_vertices());
+    std::vector<Index> faces = order.face_at, vertices = order.vertex_rank;
+    std::sort(faces.begin(), faces.end());
+    std::sort(vertices.begin(), vertices.end());
+    for (Index i = 0; i < faces.size(); ++i) ASSERT_EQ(faces[i], i);
+    for (Index i = 0; i < vertices.size(); ++i) ASSERT_EQ(vertices[i], i);
+    for (Index i = 0; i < mesh.num_faces(); ++i) {
+      const Triangle& t = mesh.triangles[order.face_at[i]];
+      ASSERT_EQ(order.faces[i], (Triangle{order.vertex_rank[t[0]], order.vertex_rank[t[1]], order.vertex_rank[t[2]]}));
+    }
+    // With positions, nearby faces come together; without, the order is still a valid one.
+    if (finite) {
+      EXPECT_GT(consecutive_sharing(order.faces), 0.3);
+    }
+  }
+}
+
+TEST(Hierarchy, TheLocalOrderOfALargeShuffledMeshChangesNothing) {
+  const TriangleMesh sphere = shuffled(make_example(ExampleShape::Sphere, {.levels = 6}).mesh, 11);
+  ASSERT_FALSE(detail::local_order(sphere.triangles, sphere.positions).empty());
+  // Two components of different depths, one with a boundary, in one shuffled file.
+  TriangleMesh two = make_example(ExampleShape::Sphere, {.levels = 6}).mesh;
+  const TriangleMesh patch = make_example(ExampleShape::Patch, {.levels = 4}).mesh;
+  const Index offset = two.num_vertices();
+  for (const Vec3& p : patch.positions) two.positions.push_back(p + Vec3(5, 0, 0));
+  for (const Triangle& t : patch.triangles) two.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  two = shuffled(two, 12);
+  // Not semi-regular at the finest level: the crawl's failure names the same vertices.
+  const TriangleMesh flipped = shuffled(with_flipped_edge(make_example(ExampleShape::Sphere, {.levels = 6}).mesh, 100), 13);
+  for (const TriangleMesh* m : std::initializer_list<const TriangleMesh*>{&sphere, &two, &flipped})
+    for (const HierarchyOptions& options : {HierarchyOptions{}, HierarchyOptions{.max_levels = 2},
+                                            HierarchyOptions{.check_manifold = false}}) {
+      const SubdivisionHierarchy local = detail::recover_hierarchy_ordered(*m, options, true);
+      const SubdivisionHierarchy input = detail::recover_hierarchy_ordered(*m, options, false);
+      expect_identical(local, input);
+      expect_consistent(local, *m);
+    }
+  EXPECT_EQ(recover_hierarchy(sphere).depth(), 6);
+  EXPECT_EQ(recover_hierarchy(two).component_levels, (std::vector<int>{6, 4}));
+  const SubdivisionHierarchy bad = recover_hierarchy(flipped);
+  EXPECT_EQ(bad.depth(), 0);
+  EXPECT_NE(bad.stop_reason.find("irregular"), std::string::npos) << bad.stop_reason;
+}
 
 TEST(Hierarchy, ExamplesRecoverTheirLevelsAndBaseForEverySeedAndShape) {
   for (ExampleShape shape : {ExampleShape::Sphere, ExampleShape::Torus, ExampleShape::Patch})

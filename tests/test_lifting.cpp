@@ -209,7 +209,7 @@ TEST(Lifting, MeanUpdateKeepsTheIntegralWeightedMeanOfEveryLevel) {
 TEST(Lifting, ResultsDoNotDependOnVertexOrderOrThreads) {
   const TriangleMesh mesh = make_example(ExampleShape::Sphere, {.levels = 5, .seed = 3}).mesh;  // 20k faces
   std::vector<Index> perm;
-  const TriangleMesh other = test::shuffled(mesh, 9, &perm);
+  const TriangleMesh other = shuffled(mesh, 9, &perm);
   const SubdivisionHierarchy ha = recover_hierarchy(mesh), hb = recover_hierarchy(other);
   for (Prediction p : kPredictions) {
     const LiftingOptions one{.predict = p, .update = Update::Mean, .threads = 1};

@@ -35,7 +35,6 @@ fs::path mesh_path(const std::string& name) {
   return p;
 }
 
-using test::shuffled;
 
 using CgalMesh = CGAL::Surface_mesh<CGAL::Simple_cartesian<double>::Point_3>;
 

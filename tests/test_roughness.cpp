@@ -93,7 +93,7 @@ TEST(Roughness, NormalizedMeasuresIgnoreRigidMotionAndScale) {
 TEST(Roughness, VertexOrderChangesNothing) {
   const Example ex = make_example(ExampleShape::Patch, {.levels = 3, .seed = 5});
   std::vector<Index> perm;
-  const TriangleMesh other = test::shuffled(ex.mesh, 4, &perm);
+  const TriangleMesh other = shuffled(ex.mesh, 4, &perm);
   const SubdivisionHierarchy ha = recover_hierarchy(ex.mesh), hb = recover_hierarchy(other);
   const WaveletDecomposition da = analyze(ha, ex.mesh, {}), db = analyze(hb, other, {});
   for (int j = 0; j < ha.depth(); ++j) {

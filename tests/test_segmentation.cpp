@@ -199,7 +199,7 @@ TEST(Segment, ShufflingAndRigidMotionGiveTheSamePartition) {
   const Example ex = make_example(ExampleShape::Torus, {.levels = 4, .seed = 3});
   const Segmentation a = segment(ex.mesh, {.merge = {.target_regions = 4}});
   std::vector<Index> vperm, fperm;
-  TriangleMesh other = test::shuffled(ex.mesh, 21, &vperm, &fperm);
+  TriangleMesh other = shuffled(ex.mesh, 21, &vperm, &fperm);
   for (Vec3& p : other.positions) p = Vec3(-p.y(), p.x(), p.z()) * 2.5 + Vec3(1, 2, 3);
   const Segmentation b = segment(other, {.merge = {.target_regions = 4}});
   ASSERT_EQ(a.levels.size(), b.levels.size());

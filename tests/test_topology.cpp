@@ -94,7 +94,7 @@ TEST(Subdivision, OneToFourCountsAndEuler) {
 
 TEST(Topology, NumberEdgesIsBuildTopologysNumbering) {
   for (ExampleShape shape : {ExampleShape::Sphere, ExampleShape::Torus, ExampleShape::Patch}) {
-    const TriangleMesh m = test::shuffled(make_example(shape, {.levels = 3}).mesh, 7);
+    const TriangleMesh m = shuffled(make_example(shape, {.levels = 3}).mesh, 7);
     const MeshTopology t = build_topology(m);
     const EdgeNumbering n = number_edges(m.triangles, m.num_vertices());
     EXPECT_EQ(n.edges, t.edges);
