@@ -78,7 +78,7 @@ void rugosa_segment_cli(benchmark::State& state) {
   state.counters["child_sys_s"] = benchmark::Counter(system, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(rugosa_segment_cli)->Arg(7)->Arg(8)->Arg(9)->Unit(benchmark::kMillisecond)->UseRealTime()->MinWarmUpTime(1.0)->MinTime(2.0)
-    ->Repetitions(3)->ReportAggregatesOnly(true);  // the median of three: this VM drifts by 30% over minutes
+    ->Repetitions(5)->ReportAggregatesOnly(true);  // the median of five: this VM drifts by 30% over minutes
 
 #ifdef RUGOSA_HAVE_CGAL
 void cgal_sdf_segmentation(benchmark::State& state) {

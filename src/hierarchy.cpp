@@ -547,20 +547,36 @@ SubdivisionHierarchy detail::recover_hierarchy_ordered(const TriangleMesh& mesh,
   VertexFacts facts;
   std::vector<Face> faces;
   if (clear) faces = input_faces(paired, nv, facts);
-  clear = clear && faces.size() == mesh.num_faces() &&
-          (!options.check_manifold ||
-           detail::single_oriented_fans(
-               3 * mesh.num_faces(), nv, facts.faces, [&](Index h) { return faces[h / 3].twin[h % 3]; },
-               [&](Index h) { return faces[h / 3].tri[h % 3]; }));
+  clear = clear && faces.size() == mesh.num_faces();
+  SubdivisionHierarchy h;
+  Index components = 0;
+  std::vector<CoarseStep> steps;
+  bool crawled = false;
+  auto crawl = [&] {
+    steps = coarsen_all(faces, order, facts, nv, options.max_levels, h.stop_reason, components);
+    crawled = true;
+  };
+  if (clear && options.check_manifold) {
+    // The fan walks on one thread, the crawl on the other: both only read the faces' vertices and twins (the crawl
+    // writes their roles), and the crawl is memory-safe on any faces with twins. Its result is used only when the
+    // walks pass, or when validate() finds the orientation to be the mesh's only fault (the same faces, the same
+    // crawl).
+    detail::run_two_parts(mesh.num_faces() >= (Index{1} << 16), [&](int part) {
+      if (part == 0) {
+        crawl();
+      } else {
+        clear = detail::single_oriented_fans(
+            3 * mesh.num_faces(), nv, facts.faces, [&](Index half) { return faces[half / 3].twin[half % 3]; },
+            [&](Index half) { return faces[half / 3].tri[half % 3]; }, true);
+      }
+    });
+  }
   if (!clear) {
     refuse_nonmanifold(mesh);  // returns for a mesh whose only fault is orientation
     if (faces.size() != mesh.num_faces()) faces = input_faces(paired, nv, facts);
   }
   const Index input_edges = edge_count(faces);
-  SubdivisionHierarchy h;
-  Index components = 0;
-  std::vector<CoarseStep> steps =
-      coarsen_all(faces, order, facts, mesh.num_vertices(), options.max_levels, h.stop_reason, components);
+  if (!crawled) crawl();
   // Checked from the base up: a coarse mesh that is not valid ends the hierarchy just above it.
   for (std::string why; true;) {
     const int bad = build_canonical(h, mesh, steps, input_edges, why);

@@ -299,18 +299,22 @@ TEST(Hierarchy, LevelMeshRejectsMissingLevels) {
   EXPECT_EQ(level_mesh(h, m, 1).num_faces(), m.num_faces());
 }
 
+// Also on a large shuffled mesh, where the fan walks run beside the crawl and fail, and the crawl's result stands.
 TEST(Hierarchy, FacesThatDisagreeOnOrientationChangeNothing) {
-  const TriangleMesh sphere = make_example(ExampleShape::Sphere, {.levels = 3}).mesh;
-  TriangleMesh m = sphere;
-  for (Index f = 0; f < m.num_faces(); f += 3) std::swap(m.triangles[f][1], m.triangles[f][2]);
-  ASSERT_GT(validate(m).inconsistent_orientation_edges, 0u);
-  const TriangleMesh shuffled_m = shuffled(m, 9);
-  const SubdivisionHierarchy h = recover_hierarchy(shuffled_m);
-  EXPECT_EQ(h.depth(), 3) << h.stop_reason;
-  expect_consistent(h, shuffled_m);
-  const SubdivisionHierarchy reference = recover_hierarchy(sphere);
-  for (int j = 0; j <= 3; ++j) EXPECT_EQ(h.levels[j].triangles.size(), reference.levels[j].triangles.size());
-  EXPECT_EQ(h.levels[0].num_vertices, reference.levels[0].num_vertices);
+  for (int levels : {3, 6}) {
+    const TriangleMesh sphere = make_example(ExampleShape::Sphere, {.levels = levels}).mesh;
+    TriangleMesh m = sphere;
+    for (Index f = 0; f < m.num_faces(); f += 3) std::swap(m.triangles[f][1], m.triangles[f][2]);
+    ASSERT_GT(validate(m).inconsistent_orientation_edges, 0u);
+    const TriangleMesh shuffled_m = shuffled(m, 9);
+    const SubdivisionHierarchy h = recover_hierarchy(shuffled_m);
+    EXPECT_EQ(h.depth(), levels) << h.stop_reason;
+    expect_consistent(h, shuffled_m);
+    const SubdivisionHierarchy reference = recover_hierarchy(sphere);
+    for (int j = 0; j <= levels; ++j) EXPECT_EQ(h.levels[j].triangles.size(), reference.levels[j].triangles.size());
+    EXPECT_EQ(h.levels[0].num_vertices, reference.levels[0].num_vertices);
+    expect_identical(h, detail::recover_hierarchy_ordered(shuffled_m, {}, false));
+  }
 }
 
 // Recovery checks manifoldness itself, on its own half-edge twins, and refuses with validate()'s message; on a
@@ -324,6 +328,7 @@ TEST(Hierarchy, RefusesNonManifoldMeshesWithTheValidationMessage) {
   for (const Triangle& t : {Triangle{0, n, n + 1}, Triangle{0, n + 1, n + 2}, Triangle{0, n + 2, n}, Triangle{n, n + 2, n + 1}})
     bowtie.triangles.push_back(t);
   bad.push_back(bowtie);
+  bad.push_back(shuffled(bowtie, 3));  // crawled in a local order, beside the fan walks
   TriangleMesh crowded = sphere;
   crowded.triangles.push_back({sphere.triangles[3][1], sphere.triangles[3][0], n - 1});
   bad.push_back(crowded);
