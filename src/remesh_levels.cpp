@@ -189,10 +189,16 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
         if (before_count == 0) continue;
         const Vec3 before = x[v];
         const Vec3 c = neighbour_centroid(v);
-        Vec3 facing = Vec3::Zero();  // the input's normals where v's faces are
-        for (Index g : around) facing += reference[samples * g];
+        Vec3 facing = Vec3::Zero(), own = Vec3::Zero();  // the input's normals where v's faces are; their own
+        for (Index g : around) {
+          facing += reference[samples * g];
+          own += raw_normal(x, fine[g]);
+        }
         bool better = false;
-        for (const Vec3& candidate : {surface.closest_facing(c, facing).point, c}) {  // on the surface first
+        // On the surface first; last, on the side of a thin part that v's faces face (their nearest input point
+        // may be on its far side, whose normal opposes theirs).
+        for (const Vec3& candidate : {surface.closest_facing(c, facing).point, c, surface.closest_facing(before, own).point,
+                                      surface.closest_facing(c, own).point}) {
           x[v] = candidate;
           for (Index g : around) refresh(g);
           if ((better = folding() < before_count)) break;
