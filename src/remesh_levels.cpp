@@ -212,6 +212,35 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
       }
       if (!changed) break;
     }
+    // A face that still folds may lie across a part thinner than itself, where no single vertex unfolds it: its
+    // vertices move together to the input's side that their faces face, where fewer faces fold. (Moving the
+    // vertices of all folding faces around it together, or repeating this, was measured no better.)
+    std::vector<Index> region;
+    std::vector<Vec3> before, target;
+    for (Index f = 0; f < fine.size(); ++f) {
+      if (!face_folds(f)) continue;
+      const Triangle t = fine[f];
+      region.clear();
+      before.clear();
+      target.clear();
+      for (Index v : t) {
+        faces_around(v);
+        region.insert(region.end(), around.begin(), around.end());
+        Vec3 own = Vec3::Zero();
+        for (Index g : around) own += raw_normal(x, fine[g]);
+        before.push_back(x[v]);
+        target.push_back(on_boundary(v) ? x[v] : surface.closest_facing(x[v], own).point);
+      }
+      std::sort(region.begin(), region.end());
+      region.erase(std::unique(region.begin(), region.end()), region.end());
+      auto folding = [&] { return std::count_if(region.begin(), region.end(), [&](Index g) { return face_folds(g); }); };
+      const auto before_count = folding();
+      for (int k = 0; k < 3; ++k) x[t[k]] = target[k];
+      for (Index g : region) refresh(g);
+      if (folding() < before_count) continue;
+      for (int k = 0; k < 3; ++k) x[t[k]] = before[k];
+      for (Index g : region) refresh(g);
+    }
   }
   for (const Placement p : placement) {
     switch (p) {
