@@ -213,33 +213,40 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
       if (!changed) break;
     }
     // A face that still folds may lie across a part thinner than itself, where no single vertex unfolds it: its
-    // vertices move together to the input's side that their faces face, where fewer faces fold. (Moving the
-    // vertices of all folding faces around it together, or repeating this, was measured no better.)
+    // vertices move together to the input's side that their faces face, from where they are, else from their
+    // neighbours' centroids, where fewer faces fold. (Moving the vertices of all folding faces around it
+    // together, or repeating this, was measured no better.)
     std::vector<Index> region;
-    std::vector<Vec3> before, target;
+    std::array<Vec3, 3> before;
     for (Index f = 0; f < fine.size(); ++f) {
       if (!face_folds(f)) continue;
       const Triangle t = fine[f];
       region.clear();
-      before.clear();
-      target.clear();
       for (Index v : t) {
         faces_around(v);
         region.insert(region.end(), around.begin(), around.end());
-        Vec3 own = Vec3::Zero();
-        for (Index g : around) own += raw_normal(x, fine[g]);
-        before.push_back(x[v]);
-        target.push_back(on_boundary(v) ? x[v] : surface.closest_facing(x[v], own).point);
       }
       std::sort(region.begin(), region.end());
       region.erase(std::unique(region.begin(), region.end()), region.end());
       auto folding = [&] { return std::count_if(region.begin(), region.end(), [&](Index g) { return face_folds(g); }); };
       const auto before_count = folding();
-      for (int k = 0; k < 3; ++k) x[t[k]] = target[k];
-      for (Index g : region) refresh(g);
-      if (folding() < before_count) continue;
-      for (int k = 0; k < 3; ++k) x[t[k]] = before[k];
-      for (Index g : region) refresh(g);
+      for (int k = 0; k < 3; ++k) before[k] = x[t[k]];
+      bool better = false;
+      for (int from_centroid = 0; from_centroid < 2 && !better; ++from_centroid) {
+        std::array<Vec3, 3> target = before;
+        for (int k = 0; k < 3; ++k) {
+          if (on_boundary(t[k])) continue;
+          faces_around(t[k]);
+          Vec3 own = Vec3::Zero();
+          for (Index g : around) own += raw_normal(x, fine[g]);
+          target[k] = surface.closest_facing(from_centroid ? neighbour_centroid(t[k]) : before[k], own).point;
+        }
+        for (int k = 0; k < 3; ++k) x[t[k]] = target[k];
+        for (Index g : region) refresh(g);
+        if ((better = folding() < before_count)) break;
+        for (int k = 0; k < 3; ++k) x[t[k]] = before[k];
+        for (Index g : region) refresh(g);
+      }
     }
   }
   for (const Placement p : placement) {
