@@ -72,8 +72,8 @@ LocalOrder local_order(std::span<const Triangle> tris, std::span<const Vec3> pos
       std::uint32_t code = 0;
       if (positions[v].allFinite())
         for (int a = 0; a < 3; ++a) {
-          const double q = (positions[v][a] - low[a]) * scale[a];
-          code |= spread_bits(static_cast<std::uint32_t>(std::clamp(q, 0.0, per_axis - 1))) << a;
+          const double q = (positions[v][a] - low[a]) * scale[a];  // NaN for an infinite extent: cell 0
+          code |= spread_bits(static_cast<std::uint32_t>(q > 0 ? std::min(q, per_axis - 1) : 0.0)) << a;
         }
       cell[v] = code >> (3 * kAxisBits - bits);
     }

@@ -138,8 +138,13 @@ TEST(Hierarchy, LocalOrderIsAPermutationThatKeepsEveryFace) {
                   .empty());  // small
   TriangleMesh mesh = shuffled(sphere, 5);
   ASSERT_LT(consecutive_sharing(mesh.triangles), 0.01);
-  for (bool finite : {true, false}) {
-    if (!finite) mesh.positions.assign(mesh.num_vertices(), Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
+  for (int kind = 0; kind < 3; ++kind) {
+    const bool finite = kind == 0;
+    if (kind == 1) {  // an infinite extent: coordinates near the largest doubles, both signs
+      mesh.positions[0] = Vec3::Constant(std::numeric_limits<double>::max());
+      mesh.positions[1] = Vec3::Constant(-std::numeric_limits<double>::max());
+    }
+    if (kind == 2) mesh.positions.assign(mesh.num_vertices(), Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
     const detail::LocalOrder order = detail::local_order(mesh.triangles, mesh.positions);
     ASSERT_FALSE(order.empty());
     ASSERT_EQ(order.face_at.size(), mesh.num_faces());
@@ -153,7 +158,7 @@ TEST(Hierarchy, LocalOrderIsAPermutationThatKeepsEveryFace) {
       const Triangle& t = mesh.triangles[order.face_at[i]];
       ASSERT_EQ(order.faces[i], (Triangle{order.vertex_rank[t[0]], order.vertex_rank[t[1]], order.vertex_rank[t[2]]}));
     }
-    // With positions, nearby faces come together; without, the order is still a valid one.
+    // With positions, nearby faces come together; without usable ones, the order is still a valid one.
     if (finite) {
       EXPECT_GT(consecutive_sharing(order.faces), 0.3);
     }
