@@ -129,7 +129,7 @@ void run_segment(const SegmentSettings& s) {
     for (const LevelSegmentation& L : seg.levels) {
       const std::filesystem::path ldir = tmp / fmt::format("level{}", L.level);
       std::filesystem::create_directories(ldir);
-      const auto colors = region_colors(L.topology, L.merged.regions, s.seed);
+      const auto colors = region_colors(L.merged.borders, L.merged.regions.count, s.seed);
       MeshAttributes a;
       std::vector<std::int32_t> labels(L.merged.regions.face_region.begin(), L.merged.regions.face_region.end());
       for (int r : labels) a.face_colors.push_back(colors[r]);

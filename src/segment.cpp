@@ -100,7 +100,7 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
       d.approximations[j] = {};
     }
     L.mesh = std::move(r.mesh);
-    L.topology = std::move(r.topology);
+    const MeshTopology topo = std::move(r.topology);  // for growing and merging; not kept (large, rebuilt cheaply)
     L.measures = measures;
     L.measure_values = std::move(r.vertex);
     L.features = feature_rows(r, feature_columns, options.weights);
@@ -109,7 +109,6 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
     t0 = std::chrono::steady_clock::now();
     L.clustering = kmeans(L.features, options.kmeans);
     L.seconds_kmeans = seconds_since(t0);
-    const MeshTopology& topo = L.topology;
     t0 = std::chrono::steady_clock::now();
     L.grown = grow_regions(L.mesh, topo, L.clustering.label, L.features);
     L.seconds_growing = seconds_since(t0);

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fmt/format.h>
 #include <numeric>
 #include <queue>
 #include <unordered_map>
@@ -360,10 +361,33 @@ MergeResult merge_regions(const TriangleMesh& mesh, const MeshTopology& topo, co
     if (id[r] < 0) id[r] = out.regions.count++;
     out.regions.face_region[f] = id[r];
   }
+  out.borders = region_borders(topo, out.regions);
+  return out;
+}
+
+std::vector<RegionBorder> region_borders(const MeshTopology& topo, const Regions& regions) {
+  std::vector<std::pair<int, int>> pairs;  // one per edge between two regions
+  for (Index e = 0; e < topo.num_edges(); ++e) {
+    const Index f2 = topo.edge_faces[e][1];
+    if (f2 == kInvalidIndex) continue;
+    const int a = regions.face_region[topo.edge_faces[e][0]], b = regions.face_region[f2];
+    if (a != b) pairs.emplace_back(std::min(a, b), std::max(a, b));
+  }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<RegionBorder> out;
+  for (const auto& [a, b] : pairs) {
+    if (out.empty() || out.back().a != a || out.back().b != b) out.push_back({a, b, 0});
+    ++out.back().edges;
+  }
   return out;
 }
 
 std::vector<std::array<std::uint8_t, 3>> region_colors(const MeshTopology& topo, const Regions& regions,
+                                                       std::uint64_t seed) {
+  return region_colors(region_borders(topo, regions), regions.count, seed);
+}
+
+std::vector<std::array<std::uint8_t, 3>> region_colors(std::span<const RegionBorder> borders, int region_count,
                                                        std::uint64_t seed) {
   // Well-separated hues (Kelly's colours of maximum contrast, without black and white).
   std::vector<std::array<std::uint8_t, 3>> palette = {
@@ -373,19 +397,20 @@ std::vector<std::array<std::uint8_t, 3>> region_colors(const MeshTopology& topo,
       {241, 58, 19},  {35, 44, 22}};
   std::uint64_t rng = seed;
   for (std::size_t i = palette.size() - 1; i > 0; --i) std::swap(palette[i], palette[splitmix64(rng) % (i + 1)]);
-  std::vector<std::vector<int>> adj(regions.count);
-  for (Index e = 0; e < topo.num_edges(); ++e) {
-    const Index f2 = topo.edge_faces[e][1];
-    if (f2 == kInvalidIndex) continue;
-    const int a = regions.face_region[topo.edge_faces[e][0]], b = regions.face_region[f2];
-    if (a != b) adj[a].push_back(b), adj[b].push_back(a);
+  // Each neighbour counts once per shared edge.
+  std::vector<std::vector<std::pair<int, Index>>> adj(region_count);
+  for (const RegionBorder& b : borders) {
+    if (b.a < 0 || b.a >= b.b || b.b >= region_count)
+      throw InvalidArgument(fmt::format("border {}-{} of {} regions", b.a, b.b, region_count));
+    adj[b.a].emplace_back(b.b, b.edges);
+    adj[b.b].emplace_back(b.a, b.edges);
   }
-  std::vector<int> color(regions.count, -1), taken(palette.size(), 0);
-  std::vector<std::array<std::uint8_t, 3>> out(regions.count);
-  for (int r = 0; r < regions.count; ++r) {
-    std::vector<int> used(palette.size(), 0);
-    for (int s : adj[r])
-      if (color[s] >= 0) ++used[color[s]];
+  std::vector<int> color(region_count, -1), taken(palette.size(), 0);
+  std::vector<std::array<std::uint8_t, 3>> out(region_count);
+  for (int r = 0; r < region_count; ++r) {
+    std::vector<Index> used(palette.size(), 0);
+    for (const auto& [s, edges] : adj[r])
+      if (color[s] >= 0) used[color[s]] += edges;
     // From this region's seeded start: a colour no region has yet (so that up to 20 regions have 20 colours
     // and a colour names a region), else one no neighbour has, else the one fewest neighbours have.
     const std::size_t start = splitmix64(rng) % palette.size();

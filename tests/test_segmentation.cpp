@@ -139,8 +139,11 @@ TEST(RegionColors, DistinctUpToTwentyRegionsAndAdjacentRegionsAlwaysDiffer) {
   const auto& [m, t, start, f] = s;
   for (int target : {2, 10, 20, 60}) {
     for (std::uint64_t seed : {1, 2, 3}) {
-      const Regions r = merge_regions(m, t, start, f, {.target_regions = target}).regions;
+      const MergeResult merged = merge_regions(m, t, start, f, {.target_regions = target});
+      const Regions& r = merged.regions;
       const auto colors = region_colors(t, r, seed);
+      EXPECT_EQ(merged.borders, region_borders(t, r));
+      EXPECT_EQ(region_colors(merged.borders, r.count, seed), colors);  // the same colours without the adjacency
       ASSERT_EQ(static_cast<int>(colors.size()), r.count);
       const std::set<std::array<std::uint8_t, 3>> distinct(colors.begin(), colors.end());
       if (target <= 20) {
@@ -155,6 +158,34 @@ TEST(RegionColors, DistinctUpToTwentyRegionsAndAdjacentRegionsAlwaysDiffer) {
       }
     }
   }
+}
+
+TEST(RegionColors, BordersCountTheSharedEdges) {
+  const TriangleMesh tet = test::tetrahedron();
+  const MeshTopology t = build_topology(tet);
+  Regions singletons;
+  singletons.count = 4;
+  singletons.face_region = {0, 1, 2, 3};
+  const std::vector<RegionBorder> all = region_borders(t, singletons);
+  ASSERT_EQ(all.size(), 6u);  // every two faces of a tetrahedron share one edge
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    EXPECT_LT(all[i].a, all[i].b);
+    EXPECT_EQ(all[i].edges, 1u);
+    if (i > 0) {
+      EXPECT_TRUE(std::pair(all[i - 1].a, all[i - 1].b) < std::pair(all[i].a, all[i].b));
+    }
+  }
+  Regions halves;
+  halves.count = 2;
+  halves.face_region = {0, 0, 1, 1};
+  EXPECT_EQ(region_borders(t, halves), (std::vector<RegionBorder>{{0, 1, 4}}));  // two faces x two faces: 4 edges
+  Regions one;
+  one.count = 1;
+  one.face_region = {0, 0, 0, 0};
+  EXPECT_TRUE(region_borders(t, one).empty());
+  const std::vector<RegionBorder> bad = {{1, 0, 1}}, outside = {{0, 4, 1}};
+  EXPECT_THROW(region_colors(bad, 2), InvalidArgument);
+  EXPECT_THROW(region_colors(outside, 4), InvalidArgument);
 }
 
 TEST(Segment, ExamplesSeparateRoughFromSmooth) {

@@ -43,8 +43,8 @@ struct SegmentOptions {
 /// The segmentation of one level M^j.
 struct LevelSegmentation {
   int level = 0;
-  TriangleMesh mesh;                 ///< M^j (level-ordered vertices, canonical faces)
-  MeshTopology topology;             ///< its adjacency
+  TriangleMesh mesh;                 ///< M^j (level-ordered vertices, canonical faces); build_topology(mesh) for
+                                     ///< its adjacency (not kept: about 70 bytes per face)
   Features features;                 ///< the weighted, normalised features of M^j's vertices
   Features merge_features;           ///< what merging compared (SegmentOptions::merge_descriptor)
   std::vector<Measure> measures;     ///< the features, then the other kept measures

@@ -66,11 +66,22 @@ struct MergeOptions {
   double min_area_fraction = 0.01;   ///< regions below this fraction of the area merge first (D_size)
 };
 
+/// Two regions that share edges (a < b) and how many edges they share.
+struct RegionBorder {
+  int a = 0, b = 0;
+  Index edges = 0;
+  bool operator==(const RegionBorder&) const = default;
+};
+
+/// The borders between the regions of `regions`, sorted by (a, b): what region_colors() needs of the adjacency.
+std::vector<RegionBorder> region_borders(const MeshTopology& topology, const Regions& regions);
+
 /// Result of merge_regions().
 struct MergeResult {
   Regions regions;
   double threshold_used = -1;  ///< the threshold in force (automatic or given), -1 if none
   int merges = 0;
+  std::vector<RegionBorder> borders;  ///< region_borders() of `regions`
 };
 
 /// Region merging on the region adjacency graph, smallest D_ij first (a priority queue with lazy deletion):
@@ -83,6 +94,10 @@ MergeResult merge_regions(const TriangleMesh& mesh, const MeshTopology& topology
 /// Colours for regions from a seeded palette of 20: distinct for up to 20 regions, and adjacent regions always
 /// differ while the palette allows.
 std::vector<std::array<std::uint8_t, 3>> region_colors(const MeshTopology& topology, const Regions& regions,
+                                                       std::uint64_t seed = 1);
+/// The same colours from the regions' borders (region_borders()) and their count, without the adjacency.
+/// \throw InvalidArgument for a border outside [0, region_count) or not with a < b.
+std::vector<std::array<std::uint8_t, 3>> region_colors(std::span<const RegionBorder> borders, int region_count,
                                                        std::uint64_t seed = 1);
 
 }  // namespace rugosa
