@@ -29,24 +29,28 @@ std::uint32_t spread_bits(std::uint32_t x) {
   return x;
 }
 
-// Whether most consecutive faces share a vertex, from 2^14 pairs, one at a pseudo-random place in each of as many
-// equal stretches (evenly spaced ones could all fall on the same place of a periodic pattern).
-bool already_local(std::span<const Triangle> tris) {
-  const std::size_t samples = 1 << 14, stretch = (tris.size() - 1) / samples;
-  std::size_t sharing = 0;
+// Whether the faces and the vertices already come in a local order, from 2^14 faces, one at a pseudo-random place
+// in each of as many equal stretches (evenly spaced ones could all fall on the same place of a periodic pattern):
+// at least half of them share a vertex with the next face, and at least a tenth of their edges join vertices
+// whose numbers differ by less than 1/256 of the vertex count (files written level by level have a quarter to a
+// half of them so, the edges between two new vertices; a file with shuffled vertices about 1%).
+bool already_local(std::span<const Triangle> tris, std::size_t nv) {
+  const std::size_t samples = 1 << 14, stretch = (tris.size() - 1) / samples, near = nv / 256;
+  std::size_t sharing = 0, short_edges = 0;
   for (std::size_t s = 0; s < samples; ++s) {
     const std::size_t f = s * stretch + (s * 2654435761u) % stretch;
     const Triangle &a = tris[f], &b = tris[f + 1];
     sharing += std::any_of(a.begin(), a.end(), [&](Index v) { return v == b[0] || v == b[1] || v == b[2]; });
+    for (int k = 0; k < 3; ++k) short_edges += (a[k] > a[(k + 1) % 3] ? a[k] - a[(k + 1) % 3] : a[(k + 1) % 3] - a[k]) < near;
   }
-  return 2 * sharing >= samples;
+  return 2 * sharing >= samples && 10 * short_edges >= 3 * samples;
 }
 
 }  // namespace
 
 LocalOrder local_order(std::span<const Triangle> tris, std::span<const Vec3> positions) {
   LocalOrder order;
-  if (tris.size() < kMinFaces || already_local(tris)) return order;
+  if (tris.size() < kMinFaces || already_local(tris, positions.size())) return order;
   const std::size_t nv = positions.size(), nf = tris.size();
   std::array<Vec3, 2> lo, hi;
   run_two_parts(true, [&](int part) {

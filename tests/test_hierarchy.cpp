@@ -100,6 +100,16 @@ void expect_identical(const SubdivisionHierarchy& a, const SubdivisionHierarchy&
   EXPECT_EQ(a.stop_reason, b.stop_reason);
 }
 
+// The mesh with its vertices shuffled and its faces in their order (each from a random corner).
+TriangleMesh vertices_shuffled(const TriangleMesh& m, unsigned seed) {
+  std::vector<Index> new_face;
+  TriangleMesh out = shuffled(m, seed, nullptr, &new_face);
+  std::vector<Triangle> in_order(m.num_faces());
+  for (Index f = 0; f < m.num_faces(); ++f) in_order[f] = out.triangles[new_face[f]];
+  out.triangles = std::move(in_order);
+  return out;
+}
+
 // Fraction of consecutive faces that share a vertex.
 double consecutive_sharing(const std::vector<Triangle>& tris) {
   std::size_t sharing = 0;
@@ -136,6 +146,10 @@ TEST(Hierarchy, LocalOrderIsAPermutationThatKeepsEveryFace) {
   EXPECT_TRUE(detail::local_order(shuffled(make_example(ExampleShape::Sphere, {.levels = 4}).mesh, 1).triangles,
                                   make_example(ExampleShape::Sphere, {.levels = 4}).mesh.positions)
                   .empty());  // small
+  // Faces in their order but vertices shuffled: reordered too.
+  const TriangleMesh vertices_only = vertices_shuffled(sphere, 4);
+  ASSERT_GT(consecutive_sharing(vertices_only.triangles), 0.5);
+  EXPECT_FALSE(detail::local_order(vertices_only.triangles, vertices_only.positions).empty());
   TriangleMesh mesh = shuffled(sphere, 5);
   ASSERT_LT(consecutive_sharing(mesh.triangles), 0.01);
   for (int kind = 0; kind < 3; ++kind) {
@@ -177,7 +191,10 @@ TEST(Hierarchy, TheLocalOrderOfALargeShuffledMeshChangesNothing) {
   two = shuffled(two, 12);
   // Not semi-regular at the finest level: the crawl's failure names the same vertices.
   const TriangleMesh flipped = shuffled(with_flipped_edge(make_example(ExampleShape::Sphere, {.levels = 6}).mesh, 100), 13);
-  for (const TriangleMesh* m : std::initializer_list<const TriangleMesh*>{&sphere, &two, &flipped})
+  // Faces in the file's order, vertices shuffled.
+  const TriangleMesh vertices_only = vertices_shuffled(make_example(ExampleShape::Torus, {.levels = 6}).mesh, 14);
+  ASSERT_FALSE(detail::local_order(vertices_only.triangles, vertices_only.positions).empty());
+  for (const TriangleMesh* m : std::initializer_list<const TriangleMesh*>{&sphere, &two, &flipped, &vertices_only})
     for (const HierarchyOptions& options : {HierarchyOptions{}, HierarchyOptions{.max_levels = 2},
                                             HierarchyOptions{.check_manifold = false}}) {
       const SubdivisionHierarchy local = detail::recover_hierarchy_ordered(*m, options, true);
