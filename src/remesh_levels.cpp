@@ -116,6 +116,16 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
       for (Index g : fine_topo.edge_faces[s])
         if (g != kInvalidIndex && std::find(around.begin(), around.end(), g) == around.end()) around.push_back(g);
   };
+  // The faces around any of `vertices`, sorted, into `out`.
+  auto faces_around_all = [&](const auto& vertices, std::vector<Index>& out) {
+    out.clear();
+    for (Index v : vertices) {
+      faces_around(v);
+      out.insert(out.end(), around.begin(), around.end());
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  };
   std::vector<int> moved_in(edges.size(), -1);
   std::vector<Index> moved;
   for (int round = 0; !work.empty(); ++round) {
@@ -141,13 +151,7 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
         moved.push_back(v);
       }
     }
-    work.clear();
-    for (Index v : moved) {
-      faces_around(v);
-      work.insert(work.end(), around.begin(), around.end());
-    }
-    std::sort(work.begin(), work.end());
-    work.erase(std::unique(work.begin(), work.end()), work.end());
+    faces_around_all(moved, work);
     for (Index g : work) refresh(g);
   }
   // Neighbours settle after a vertex stepped back, so a surface point that folded then may not any more: each
@@ -221,13 +225,7 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
     for (Index f = 0; f < fine.size(); ++f) {
       if (!face_folds(f)) continue;
       const Triangle t = fine[f];
-      region.clear();
-      for (Index v : t) {
-        faces_around(v);
-        region.insert(region.end(), around.begin(), around.end());
-      }
-      std::sort(region.begin(), region.end());
-      region.erase(std::unique(region.begin(), region.end()), region.end());
+      faces_around_all(t, region);
       auto folding = [&] { return std::count_if(region.begin(), region.end(), [&](Index g) { return face_folds(g); }); };
       const auto before_count = folding();
       for (int k = 0; k < 3; ++k) before[k] = x[t[k]];
