@@ -1,6 +1,8 @@
+#include <rugosa/errors.hpp>
 #include <rugosa/mesh.hpp>
 
 #include <algorithm>
+#include <fmt/format.h>
 #include <numeric>
 #include <random>
 
@@ -31,6 +33,10 @@ Vec3 face_normal(const TriangleMesh& mesh, Index f) {
 
 TriangleMesh shuffled(const TriangleMesh& mesh, std::uint32_t seed, std::vector<Index>* new_vertex,
                       std::vector<Index>* new_face) {
+  for (Index f = 0; f < mesh.num_faces(); ++f)
+    for (Index v : mesh.triangles[f])
+      if (v >= mesh.num_vertices())
+        throw InvalidArgument(fmt::format("face {} uses vertex {} but there are {} vertices", f, v, mesh.num_vertices()));
   std::mt19937 rng(seed);
   std::vector<Index> vertex(mesh.num_vertices()), face(mesh.num_faces());
   std::iota(vertex.begin(), vertex.end(), Index{0});

@@ -2,6 +2,7 @@
 
 #include "test_helpers.hpp"
 
+#include <rugosa/errors.hpp>
 #include <rugosa/io.hpp>
 
 #include <algorithm>
@@ -206,6 +207,9 @@ TEST_F(Cli, ConvertShuffleChangesTheOrderOnly) {
   EXPECT_NE(ma.triangles, mb.triangles);
   EXPECT_NE(ma.positions, mb.positions);
   EXPECT_EQ(rugosa::test::face_set(ma), rugosa::test::face_set(mb));
+  rugosa::TriangleMesh broken = ma;
+  broken.triangles[0][0] = broken.num_vertices();
+  EXPECT_THROW(rugosa::shuffled(broken, 1), rugosa::InvalidArgument);
   const auto levels_a = nlohmann::json::parse(run("info --json \"" + a.string() + "\"").out)["levels"];
   const auto levels_b = nlohmann::json::parse(run("info --json \"" + b.string() + "\"").out)["levels"];
   EXPECT_EQ(levels_a.size(), 4u);

@@ -50,6 +50,7 @@ Vec3 face_normal(const TriangleMesh& mesh, Index f);
 /// The same surface with its vertices and faces in a random order drawn from `seed` (std::mt19937), and each face
 /// starting at a random corner (orientation kept), as remeshers may write it: for checking that results do not
 /// depend on the order. `new_vertex` / `new_face`, when given, receive the new index of every old vertex / face.
+/// \throw InvalidArgument when a face uses a vertex that does not exist.
 TriangleMesh shuffled(const TriangleMesh& mesh, std::uint32_t seed, std::vector<Index>* new_vertex = nullptr,
                       std::vector<Index>* new_face = nullptr);
 
