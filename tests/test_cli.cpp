@@ -6,7 +6,6 @@
 #include <rugosa/io.hpp>
 
 #include <algorithm>
-#include <array>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
