@@ -279,9 +279,19 @@ TEST(StlReader, WeldsCornersOfACube) {
 TEST(Labels, WriteAndReadBack) {
   const auto dir = std::filesystem::temp_directory_path() / "rugosa_labels_test";
   std::filesystem::create_directories(dir);
-  const std::vector<std::int32_t> labels = {0, 3, -1, 2147483647};
+  const std::vector<std::int32_t> labels = {0, 3, -1, 2147483647, -2147483647 - 1, 10, 9};
   write_labels(dir / "a.seg", labels);
   EXPECT_EQ(read_labels(dir / "a.seg"), labels);
+  // Past the writer's 1 MiB buffer, with one- and many-digit labels across its refills.
+  std::vector<std::int32_t> many(700000);
+  for (std::size_t i = 0; i < many.size(); ++i) many[i] = i % 7 == 0 ? static_cast<std::int32_t>(i) * -3 : static_cast<std::int32_t>(i % 10);
+  write_labels(dir / "b.seg", many);
+  EXPECT_EQ(read_labels(dir / "b.seg"), many);
+  EXPECT_EQ(std::filesystem::file_size(dir / "b.seg"), [&] {
+    std::size_t bytes = 0;
+    for (std::int32_t l : many) bytes += std::to_string(l).size() + 1;
+    return bytes;
+  }());
   std::filesystem::remove_all(dir);
 }
 
