@@ -491,6 +491,7 @@ int build_canonical(SubdivisionHierarchy& h, const TriangleMesh& mesh, const std
     h.levels[j + 1].triangles =
         subdivide_1to4(level.triangles, level.num_vertices, numbering.face_edges, level.num_edges).triangles;
     level.edges = std::move(numbering.edges);
+    level.face_edges = std::move(numbering.face_edges);
     canon_to_step = std::move(next);
   }
   // Vertices in no face go last, so that every input vertex has a rank.
@@ -541,7 +542,7 @@ SubdivisionHierarchy detail::recover_hierarchy_ordered(const TriangleMesh& mesh,
   bool clear = detail::proper_faces(mesh.triangles, nv);
   // A shuffled file is crawled in a local order (the same result, fewer cache misses); the seeds of the crawl
   // follow the input's order, so the result is the same.
-  const detail::LocalOrder order =
+  detail::LocalOrder order =
       clear && allow_local_order ? detail::local_order(mesh.triangles, mesh.positions) : detail::LocalOrder{};
   const std::span<const Triangle> paired = order.empty() ? std::span<const Triangle>(mesh.triangles) : order.faces;
   VertexFacts facts;
@@ -577,6 +578,11 @@ SubdivisionHierarchy detail::recover_hierarchy_ordered(const TriangleMesh& mesh,
   }
   const Index input_edges = edge_count(faces);
   if (!crawled) crawl();
+  // Done with the crawl's inputs: their memory (about 40 bytes a face) serves the canonical levels, which would
+  // otherwise take fresh pages.
+  faces = std::vector<Face>();
+  facts = VertexFacts{};
+  order = detail::LocalOrder{};
   // Checked from the base up: a coarse mesh that is not valid ends the hierarchy just above it.
   for (std::string why; true;) {
     const int bad = build_canonical(h, mesh, steps, input_edges, why);
@@ -594,6 +600,15 @@ std::vector<Vec3> level_ordered_positions(const SubdivisionHierarchy& h, const T
   std::vector<Vec3> p(h.vertex_order.size());
   for (std::size_t i = 0; i < p.size(); ++i) p[i] = mesh.positions[h.vertex_order[i]];
   return p;
+}
+
+MeshTopology level_topology(const SubdivisionHierarchy& h, int j) {
+  if (j < 0 || j > h.depth())
+    throw InvalidArgument(fmt::format("level {} does not exist (the mesh has levels 0 to {})", j, h.depth()));
+  const HierarchyLevel& L = h.levels[j];
+  if (L.face_edges.size() != L.triangles.size() || L.edges.size() != L.num_edges)
+    return build_topology(L.triangles, L.num_vertices);
+  return build_topology(L.triangles, L.num_vertices, L.edges, L.face_edges);
 }
 
 TriangleMesh level_mesh(const SubdivisionHierarchy& h, const TriangleMesh& mesh, int j) {

@@ -50,8 +50,8 @@ struct StencilBuilder {
 // Connectivity queries on M^j for the stencils.
 class LevelGeometry {
  public:
-  LevelGeometry(const std::vector<Triangle>& tris, Index nv) : tris_(tris), topo_(build_topology(tris, nv)) {
-    boundary_edges_.assign(nv, {kInvalidIndex, kInvalidIndex});
+  LevelGeometry(const SubdivisionHierarchy& h, int j) : tris_(h.levels[j].triangles), topo_(level_topology(h, j)) {
+    boundary_edges_.assign(h.levels[j].num_vertices, {kInvalidIndex, kInvalidIndex});
     for (Index e = 0; e < topo_.num_edges(); ++e)
       if (topo_.is_boundary_edge(e))
         for (Index v : topo_.edges[e]) {
@@ -256,7 +256,7 @@ LiftingTransform::LiftingTransform(const SubdivisionHierarchy& h, const LiftingO
       }
       L.offsets[L.num_odd] = 2 * L.num_odd;
     } else {
-      const LevelGeometry g(hl.triangles, hl.num_vertices);
+      const LevelGeometry g(h, j);
       assert(g.topo().edges == hl.edges);
       L.offsets.assign(1, 0);
       for (Index e = 0; e < L.num_odd; ++e) {
@@ -327,12 +327,12 @@ WaveletDecomposition LiftingTransform::analyze(std::span<const Vec3> positions) 
   return analyze(std::vector<Vec3>(positions.begin(), positions.end()));
 }
 
-WaveletDecomposition LiftingTransform::analyze(std::vector<Vec3> x) const {
+WaveletDecomposition LiftingTransform::analyze(std::vector<Vec3> x, bool keep_input) const {
   const int J = depth();
   WaveletDecomposition d;
   d.approximations.resize(J + 1);
   d.coefficients.resize(J);
-  d.approximations[J] = x;
+  if (keep_input) d.approximations[J] = x;
   const bool pu = options_.order == LiftingOrder::PredictUpdate;
   for (int j = J - 1; j >= 0; --j) {
     const Level& L = levels_[j];
@@ -411,6 +411,7 @@ SubdivisionHierarchy hierarchy_from_base(const std::vector<Triangle>& base, Inde
     L.num_edges = topo.num_edges();
     if (j < levels) {
       L.edges = topo.edges;
+      L.face_edges = topo.face_edges;
       h.levels[j + 1].triangles = subdivide_1to4(L.triangles, L.num_vertices, topo).triangles;
     }
   }

@@ -258,7 +258,7 @@ LevelRoughness level_roughness(const SubdivisionHierarchy& h, const TriangleMesh
   out.measures = measures;
   out.mesh.triangles = h.levels[j].triangles;
   out.mesh.positions = d.approximations[j];
-  out.topology = build_topology(out.mesh);
+  out.topology = level_topology(h, j);
   const MeshTopology& topo = out.topology;
 
   const double length_scale = options.length_scale > 0 ? options.length_scale : mean_half_edge_length(input);
@@ -304,6 +304,10 @@ LevelRoughness level_roughness(const SubdivisionHierarchy& h, const TriangleMesh
   }
   std::vector<std::vector<double>> means = edge_to_vertex_means(topo, edge_values);
   for (std::size_t c = 0; c < edge_columns.size(); ++c) out.vertex[edge_columns[c]] = std::move(means[c]);
+  if (!options.keep_edge_values) {
+    edge_values.clear();
+    for (std::vector<double>& edge : out.edge) edge = std::vector<double>();
+  }
   for (const std::vector<double>& vertex : out.vertex) out.normalized.push_back(normalize_min_max(vertex));
   return out;
 }

@@ -62,10 +62,13 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
     if (j < 0 || j >= J) throw InvalidArgument(fmt::format("level {}: the analysis levels are 0 to {}", j, J - 1));
 
   t0 = std::chrono::steady_clock::now();
-  WaveletDecomposition d = analyze(s.hierarchy, mesh, options.lifting);
-  d.approximations[J] = {};  // the input again, in level order: the levels need only their own approximations
+  // Without the input in level order (approximations[J]): the levels need only their own approximations.
+  WaveletDecomposition d =
+      LiftingTransform(s.hierarchy, options.lifting).analyze(level_ordered_positions(s.hierarchy, mesh), false);
+  s.hierarchy.levels[J].triangles = std::vector<Triangle>();  // the input's faces again (documented in segment.hpp)
   s.seconds_analysis = seconds_since(t0);
   RoughnessOptions ropt = options.roughness;
+  ropt.keep_edge_values = false;  // only the vertex values make features
   if (ropt.length_scale <= 0) ropt.length_scale = mean_half_edge_length(mesh);
 
   std::vector<Measure> measures = options.features;
@@ -94,17 +97,22 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
     LevelSegmentation L;
     L.level = j;
     t0 = std::chrono::steady_clock::now();
-    LevelRoughness r = level_roughness(s.hierarchy, mesh, d, j, measures, ropt);
-    if (std::find(levels.begin() + i + 1, levels.end(), j) == levels.end()) {  // the last use of level j
-      d.coefficients[j] = {};
-      d.approximations[j] = {};
+    MeshTopology topo;  // for growing and merging; not kept (large, rebuilt cheaply)
+    {
+      // Scoped: the per-edge and normalised values are not needed past the feature rows.
+      LevelRoughness r = level_roughness(s.hierarchy, mesh, d, j, measures, ropt);
+      if (std::find(levels.begin() + i + 1, levels.end(), j) == levels.end()) {  // the last use of level j
+        d.coefficients[j] = std::vector<Vec3>();
+        d.approximations[j] = std::vector<Vec3>();
+      }
+      L.mesh = std::move(r.mesh);
+      topo = std::move(r.topology);
+      L.measures = measures;
+      L.measure_values = std::move(r.vertex);
+      L.features = feature_rows(r, feature_columns, options.weights);
+      if (options.merge_descriptor != MergeDescriptor::Roughness)
+        L.merge_features = feature_rows(r, merge_columns, merge_weights);
     }
-    L.mesh = std::move(r.mesh);
-    const MeshTopology topo = std::move(r.topology);  // for growing and merging; not kept (large, rebuilt cheaply)
-    L.measures = measures;
-    L.measure_values = std::move(r.vertex);
-    L.features = feature_rows(r, feature_columns, options.weights);
-    if (options.merge_descriptor != MergeDescriptor::Roughness) L.merge_features = feature_rows(r, merge_columns, merge_weights);
     L.seconds_features = seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
     L.clustering = kmeans(L.features, options.kmeans);

@@ -92,7 +92,7 @@ Clustering kmeans(const Features& f, const KMeansOptions& options) {
   });
   std::vector<Index> order(n);
   for (Index i = 0; i < n; ++i) order[i] = keyed[i].second;
-  keyed = {};
+  keyed = std::vector<std::pair<double, Index>>();  // frees it (`= {}` would keep the memory)
   std::uint64_t rng = options.seed;
   std::vector<std::vector<double>> centroids;
   std::vector<double> d2(n, INFINITY);

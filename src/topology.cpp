@@ -96,6 +96,39 @@ EdgeNumbering number_edges(std::span<const Triangle> triangles, Index nv) {
   return out;
 }
 
+namespace {
+// The vertex rings of `topo`, whose edges are numbered.
+void build_rings(MeshTopology& topo, std::span<const Triangle> triangles, Index nv) {
+  const Index nf = static_cast<Index>(triangles.size());
+  build_csr(
+      nv,
+      [&](auto emit) {
+        for (Index e = 0; e < topo.num_edges(); ++e) {
+          emit(topo.edges[e][0], e);
+          if (topo.edges[e][1] != topo.edges[e][0]) emit(topo.edges[e][1], e);
+        }
+      },
+      topo.vertex_edge_offsets, topo.vertex_edges);
+  build_csr(
+      nv,
+      [&](auto emit) {
+        for (Index f = 0; f < nf; ++f)
+          for (int k = 0; k < 3; ++k) emit(triangles[f][k], f);
+      },
+      topo.vertex_face_offsets, topo.vertex_faces);
+}
+
+// Records face f on edge e, after the faces already there.
+void add_edge_face(MeshTopology& topo, Index e, Index f) {
+  Index& count = topo.edge_face_count[e];
+  if (count < 2)
+    topo.edge_faces[e][count] = f;
+  else
+    topo.extra_edge_faces.push_back({e, f});
+  ++count;
+}
+}  // namespace
+
 MeshTopology build_topology(std::span<const Triangle> triangles, Index nv) {
   const Index nf = static_cast<Index>(triangles.size());
   MeshTopology topo;
@@ -113,30 +146,30 @@ MeshTopology build_topology(std::span<const Triangle> triangles, Index nv) {
       [&](Index f, int k) {
         const Index e = static_cast<Index>(topo.edges.size() - 1);
         topo.face_edges[f][k] = e;
-        Index& count = topo.edge_face_count[e];
-        if (count < 2)
-          topo.edge_faces[e][count] = f;
-        else
-          topo.extra_edge_faces.push_back({e, f});
-        ++count;
+        add_edge_face(topo, e, f);
       });
+  build_rings(topo, triangles, nv);
+  return topo;
+}
 
-  build_csr(
-      nv,
-      [&](auto emit) {
-        for (Index e = 0; e < topo.num_edges(); ++e) {
-          emit(topo.edges[e][0], e);
-          if (topo.edges[e][1] != topo.edges[e][0]) emit(topo.edges[e][1], e);
-        }
-      },
-      topo.vertex_edge_offsets, topo.vertex_edges);
-  build_csr(
-      nv,
-      [&](auto emit) {
-        for (Index f = 0; f < nf; ++f)
-          for (int k = 0; k < 3; ++k) emit(triangles[f][k], f);
-      },
-      topo.vertex_face_offsets, topo.vertex_faces);
+MeshTopology build_topology(std::span<const Triangle> triangles, Index nv, std::span<const std::array<Index, 2>> edges,
+                            std::span<const std::array<Index, 3>> face_edges) {
+  assert(face_edges.size() == triangles.size());
+  const Index nf = static_cast<Index>(triangles.size());
+  MeshTopology topo;
+  topo.edges.assign(edges.begin(), edges.end());
+  topo.face_edges.assign(face_edges.begin(), face_edges.end());
+  topo.edge_faces.assign(edges.size(), {kInvalidIndex, kInvalidIndex});
+  topo.edge_face_count.assign(edges.size(), 0);
+  // Faces in order, then their edges in order: each edge meets its half-edges in the order the bucket sort of
+  // build_topology() puts them (by corner 3 f + k).
+  for (Index f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) {
+      assert(face_edges[f][k] < edges.size());
+      add_edge_face(topo, face_edges[f][k], f);
+    }
+  std::sort(topo.extra_edge_faces.begin(), topo.extra_edge_faces.end());  // in edge order, as build_topology()'s
+  build_rings(topo, triangles, nv);
   return topo;
 }
 

@@ -5,6 +5,7 @@
 #include <rugosa/errors.hpp>
 #include <rugosa/examples.hpp>
 #include <rugosa/hierarchy.hpp>
+#include <rugosa/lifting.hpp>
 #include <rugosa/subdivision.hpp>
 #include <rugosa/topology.hpp>
 #include <rugosa/validation.hpp>
@@ -225,6 +226,36 @@ TEST(Hierarchy, ExamplesRecoverTheirLevelsAndBaseForEverySeedAndShape) {
           EXPECT_EQ(face_set(level_mesh(h, mesh, 0)), face_set(ex.base));
         }
       }
+}
+
+TEST(Hierarchy, LevelTopologyIsTheLevelsOwnAdjacency) {
+  // From the kept edge numbering (levels 0..J-1) or from scratch (level J), on recovered and built hierarchies.
+  auto expect_levels = [](const SubdivisionHierarchy& h) {
+    for (int j = 0; j <= h.depth(); ++j) {
+      const HierarchyLevel& L = h.levels[j];
+      EXPECT_EQ(L.face_edges.size(), j < h.depth() ? L.triangles.size() : 0u) << j;
+      const MeshTopology a = level_topology(h, j), b = build_topology(L.triangles, L.num_vertices);
+      EXPECT_EQ(a.edges, b.edges) << j;
+      EXPECT_EQ(a.face_edges, b.face_edges) << j;
+      EXPECT_EQ(a.edge_faces, b.edge_faces) << j;
+      EXPECT_EQ(a.edge_face_count, b.edge_face_count) << j;
+      EXPECT_EQ(a.vertex_edge_offsets, b.vertex_edge_offsets) << j;
+      EXPECT_EQ(a.vertex_edges, b.vertex_edges) << j;
+      EXPECT_EQ(a.vertex_face_offsets, b.vertex_face_offsets) << j;
+      EXPECT_EQ(a.vertex_faces, b.vertex_faces) << j;
+      EXPECT_EQ(a.num_edges(), L.num_edges) << j;
+    }
+  };
+  for (ExampleShape shape : {ExampleShape::Sphere, ExampleShape::Torus, ExampleShape::Patch}) {
+    const TriangleMesh mesh = shuffled(make_example(shape, {.levels = 3}).mesh, 13);
+    const SubdivisionHierarchy h = recover_hierarchy(mesh);
+    ASSERT_EQ(h.depth(), 3);
+    expect_levels(h);
+  }
+  expect_levels(hierarchy_from_base(test::tetrahedron().triangles, 4, 3));
+  const SubdivisionHierarchy h = recover_hierarchy(make_example(ExampleShape::Sphere, {.levels = 1}).mesh);
+  EXPECT_THROW(level_topology(h, 2), InvalidArgument);
+  EXPECT_THROW(level_topology(h, -1), InvalidArgument);
 }
 
 TEST(Hierarchy, ShufflingChangesOnlyTheNumbering) {

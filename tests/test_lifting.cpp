@@ -101,6 +101,20 @@ TEST(Lifting, PerfectReconstructionForEveryCombination) {
   }
 }
 
+TEST(Lifting, AnalysisWithoutTheInputLevelIsTheSameOtherwise) {
+  const TriangleMesh mesh = corpus().front();
+  const SubdivisionHierarchy h = recover_hierarchy(mesh);
+  const LiftingTransform t(h, {.predict = Prediction::Butterfly, .update = Update::Mean});
+  const std::vector<Vec3> x = level_ordered_positions(h, mesh);
+  const WaveletDecomposition a = t.analyze(x), b = t.analyze(std::vector<Vec3>(x), false);
+  EXPECT_EQ(a.approximations[h.depth()], x);
+  EXPECT_TRUE(b.approximations[h.depth()].empty());
+  EXPECT_EQ(a.base, b.base);
+  EXPECT_EQ(a.coefficients, b.coefficients);
+  for (int j = 0; j < h.depth(); ++j) EXPECT_EQ(a.approximations[j], b.approximations[j]) << j;
+  EXPECT_EQ(t.synthesize(b), t.synthesize(a));  // synthesis never reads approximations
+}
+
 TEST(Lifting, LeastSquaresNeedsMidpoint) {
   const SubdivisionHierarchy h = recover_hierarchy(make_example(ExampleShape::Sphere, {.levels = 1}).mesh);
   EXPECT_THROW(LiftingTransform(h, {.predict = Prediction::Butterfly, .update = Update::LeastSquares}), InvalidArgument);

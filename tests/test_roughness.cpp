@@ -319,3 +319,20 @@ TEST(Roughness, VertexMeansOfSeveralListsEqualOneAtATime) {
   const std::span<const double> bad[] = {lists[0], short_list};
   EXPECT_THROW(edge_to_vertex_means(topo, bad), InvalidArgument);
 }
+
+TEST(Roughness, EdgeValuesCanBeLeftOutWithoutChangingTheVertexValues) {
+  const Example ex = make_example(ExampleShape::Torus, {.levels = 3});
+  const SubdivisionHierarchy h = recover_hierarchy(ex.mesh);
+  const WaveletDecomposition d = analyze(h, ex.mesh, {});
+  RoughnessOptions light;
+  light.keep_edge_values = false;
+  for (int j = 0; j < h.depth(); ++j) {
+    const LevelRoughness a = level_roughness(h, ex.mesh, d, j, all_measures());
+    const LevelRoughness b = level_roughness(h, ex.mesh, d, j, all_measures(), light);
+    EXPECT_EQ(a.vertex, b.vertex);
+    EXPECT_EQ(a.normalized, b.normalized);
+    EXPECT_EQ(a.edge[0].size(), h.levels[j].num_edges);
+    ASSERT_EQ(b.edge.size(), all_measures().size());
+    for (const std::vector<double>& edge : b.edge) EXPECT_TRUE(edge.empty());
+  }
+}

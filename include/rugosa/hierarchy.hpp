@@ -11,6 +11,7 @@
 ///   and 3 the centre (as subdivide_1to4 makes them).
 
 #include <rugosa/mesh.hpp>
+#include <rugosa/topology.hpp>
 
 #include <string>
 #include <vector>
@@ -32,6 +33,9 @@ struct HierarchyLevel {
   /// #E_j edges as numbered by build_topology(triangles), for levels 0..J-1 (their edges carry the odd vertices
   /// of the next level). Empty for the finest level J, which needs no list: see num_edges.
   std::vector<std::array<Index, 2>> edges;
+  /// #F_j x 3 for levels 0..J-1: face_edges[f][k] is the edge (in `edges`) joining triangles[f][k] and
+  /// triangles[f][(k + 1) % 3]. Kept so that a level's adjacency needs no sort (level_topology()). Empty for J.
+  std::vector<std::array<Index, 3>> face_edges;
   Index num_vertices = 0;  ///< V_j
   Index num_edges = 0;     ///< E_j, at every level
 };
@@ -65,6 +69,11 @@ struct SubdivisionHierarchy {
 /// on the half-edge twins recovery needs anyway; validate() runs only for a mesh that test cannot clear.
 /// HierarchyOptions::check_manifold = false skips the fan walks for a mesh the caller has validated.
 SubdivisionHierarchy recover_hierarchy(const TriangleMesh& mesh, const HierarchyOptions& options = {});
+
+/// The adjacency of level j, build_topology(levels[j].triangles, levels[j].num_vertices), made from the edge
+/// numbering the hierarchy keeps for levels 0..J-1 (no sort); level J, or a level without that numbering, is built
+/// from scratch. \throw InvalidArgument unless 0 <= j <= depth().
+MeshTopology level_topology(const SubdivisionHierarchy& hierarchy, int j);
 
 /// Positions in level order: entry i is the input position of vertex_order[i]. M^j uses the first V_j.
 std::vector<Vec3> level_ordered_positions(const SubdivisionHierarchy& hierarchy, const TriangleMesh& mesh);

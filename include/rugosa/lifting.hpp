@@ -82,8 +82,9 @@ class LiftingTransform {
 
   /// Decomposes the level-ordered positions of M^J (size V_J).
   WaveletDecomposition analyze(std::span<const Vec3> positions) const;
-  /// The same, transforming `positions` in place (pass an rvalue to save a copy of the input).
-  WaveletDecomposition analyze(std::vector<Vec3> positions) const;
+  /// The same, transforming `positions` in place (pass an rvalue to save a copy of the input). With
+  /// `keep_input` false, approximations[J] (the input itself, the largest of them) is left empty.
+  WaveletDecomposition analyze(std::vector<Vec3> positions, bool keep_input = true) const;
   /// Rebuilds the level-ordered positions of M^J from `base` and `coefficients` (approximations are ignored).
   std::vector<Vec3> synthesize(const WaveletDecomposition& decomposition) const;
 

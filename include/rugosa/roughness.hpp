@@ -117,6 +117,9 @@ double mean_half_edge_length(const TriangleMesh& mesh);
 struct RoughnessOptions {
   double stretch = 5.0;       ///< the log_norm stretch factor
   double length_scale = 0.0;  ///< the l of the norm measures; 0: mean_half_edge_length(input)
+  /// false: LevelRoughness::edge is left empty, its values freed as soon as the vertex means are made (8 bytes per
+  /// edge and wavelet measure less at the peak).
+  bool keep_edge_values = true;
   CurvatureOptions curvature;
   DeviationOptions deviation;
   SmoothingOptions smoothing;
@@ -128,7 +131,8 @@ struct LevelRoughness {
   TriangleMesh mesh;                           ///< M^j (level-ordered vertices)
   MeshTopology topology;                       ///< its adjacency
   std::vector<Measure> measures;
-  std::vector<std::vector<double>> edge;       ///< [measure][e] for wavelet measures (empty for the others)
+  std::vector<std::vector<double>> edge;       ///< [measure][e] for wavelet measures (empty for the others, and for
+                                               ///< all when RoughnessOptions::keep_edge_values is false)
   std::vector<std::vector<double>> vertex;     ///< [measure][v], raw per-vertex values
   std::vector<std::vector<double>> normalized; ///< [measure][v] in [0, 1]
 };

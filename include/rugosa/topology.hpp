@@ -52,6 +52,11 @@ struct MeshTopology {
 MeshTopology build_topology(const TriangleMesh& mesh);
 /// The same for bare triangles over `num_vertices` vertices (positions are not needed for adjacency).
 MeshTopology build_topology(std::span<const Triangle> triangles, Index num_vertices);
+/// The same from an edge numbering that is already known, as a SubdivisionHierarchy keeps one for its levels
+/// (see level_topology()): no sort, about a third of the time on a large mesh. \pre `edges` and `face_edges` are
+/// what number_edges(triangles, num_vertices) gives; the result is then build_topology(triangles, num_vertices).
+MeshTopology build_topology(std::span<const Triangle> triangles, Index num_vertices,
+                            std::span<const std::array<Index, 2>> edges, std::span<const std::array<Index, 3>> face_edges);
 
 /// The edge numbering of build_topology() alone, for when only edges are needed (about a third of its cost).
 struct EdgeNumbering {
