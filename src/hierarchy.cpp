@@ -74,16 +74,26 @@ constexpr Index kCorner = kInvalidIndex - 1;
 // two faces.
 std::vector<Face> input_faces(std::span<const Triangle> tris, Index nv, VertexFacts& facts) {
   const Index nf = static_cast<Index>(tris.size());
-  std::vector<Face> faces(nf);
-  detail::run_two_parts(nf >= (Index{1} << 16), [&](int part) {
-    for (Index f = part == 0 ? 0 : nf / 2, end = part == 0 ? nf / 2 : nf; f < end; ++f)
-      faces[f] = {tris[f], {kNoTwin, kNoTwin, kNoTwin}, kUnvisited};
-  });
+  const bool parallel = nf >= (Index{1} << 16);
   facts.faces.assign(nv, 0);
   facts.boundary.assign(nv, 0);
+  // The twins first, on their own, and the faces after the pairing has freed its buckets: the faces then take
+  // the buckets' memory instead of fresh pages (about 100 bytes a face less at the peak than faces and buckets
+  // side by side), for one more sequential pass.
+  auto twins = std::make_unique_for_overwrite<Index[]>(std::size_t{3} * nf);
+  auto halves = [&](auto body) {
+    detail::run_two_parts(parallel, [&](int part) { part == 0 ? body(Index{0}, nf / 2) : body(nf / 2, nf); });
+  };
+  halves([&](Index first, Index last) { std::fill(&twins[3 * std::size_t{first}], &twins[3 * std::size_t{last}], kNoTwin); });
   const detail::CrowdedEdges crowded =
-      detail::pair_half_edges(tris, nv, facts.faces, [&](Index h, Index t) { faces[h / 3].twin[h % 3] = t; });
+      detail::pair_half_edges(tris, nv, facts.faces, [&](Index h, Index t) { twins[h] = t; });
   if (detail::any_crowded(crowded)) return {};
+  std::vector<Face> faces(nf);
+  halves([&](Index first, Index last) {
+    for (Index f = first; f < last; ++f)
+      faces[f] = {tris[f], {twins[3 * f], twins[3 * f + 1], twins[3 * f + 2]}, kUnvisited};
+  });
+  twins.reset();
   for (const Face& face : faces)
     for (int k = 0; k < 3; ++k)
       if (face.twin[k] == kNoTwin) facts.boundary[face.tri[k]] = facts.boundary[face.tri[(k + 1) % 3]] = 1;
@@ -431,9 +441,10 @@ std::string coarse_mesh_problem(const EdgeNumbering& edges, std::size_t odd) {
   return {};
 }
 
-// Fills h with the canonical levels of `steps` (fine to coarse) over `mesh`. Returns -1, or the level whose coarse
-// mesh is not valid (with the reason in `why`); then h is incomplete.
-int build_canonical(SubdivisionHierarchy& h, const TriangleMesh& mesh, const std::vector<CoarseStep>& steps,
+// Fills h with the canonical levels of `steps` (fine to coarse) over `mesh`, emptying each step once it is read.
+// Returns -1, or the level whose coarse mesh is not valid (with the reason in `why`); then h is incomplete, and
+// only the steps finer than that level are left as they were.
+int build_canonical(SubdivisionHierarchy& h, const TriangleMesh& mesh, std::vector<CoarseStep>& steps,
                     Index input_edges, std::string& why) {
   const Index nv = mesh.num_vertices();
   const Index nf = mesh.num_faces();
@@ -488,6 +499,9 @@ int build_canonical(SubdivisionHierarchy& h, const TriangleMesh& mesh, const std
       }
       next[4 * f + 3] = step.children[r][3];
     }
+    // Each step is read once: its memory goes to the finer level's faces. (A failure at a finer level drops the
+    // steps of this one and coarser.)
+    steps[J - 1 - j] = CoarseStep{};
     h.levels[j + 1].triangles =
         subdivide_1to4(level.triangles, level.num_vertices, numbering.face_edges, level.num_edges).triangles;
     level.edges = std::move(numbering.edges);
