@@ -57,6 +57,7 @@ struct alignas(32) Face {
   Index role;  // kUnvisited, kCorner, or (a centre face) its coarse face
 };
 using LevelView = std::span<Face>;
+using Faces = std::vector<Face, detail::UninitializedAllocator<Face>>;  // filled by two threads (parallel.hpp)
 
 // Facts about the vertices that hold at every level: an even vertex keeps its number of faces and its boundary
 // status when its level is subdivided.
@@ -72,7 +73,7 @@ constexpr Index kCorner = kInvalidIndex - 1;
 
 // The faces `tris` with the twins of their half-edges, and their vertex facts; empty when an edge has more than
 // two faces.
-std::vector<Face> input_faces(std::span<const Triangle> tris, Index nv, VertexFacts& facts) {
+Faces input_faces(std::span<const Triangle> tris, Index nv, VertexFacts& facts) {
   const Index nf = static_cast<Index>(tris.size());
   const bool parallel = nf >= (Index{1} << 16);
   facts.faces.assign(nv, 0);
@@ -88,7 +89,7 @@ std::vector<Face> input_faces(std::span<const Triangle> tris, Index nv, VertexFa
   const detail::CrowdedEdges crowded =
       detail::pair_half_edges(tris, nv, facts.faces, [&](Index h, Index t) { twins[h] = t; });
   if (detail::any_crowded(crowded)) return {};
-  std::vector<Face> faces(nf);
+  Faces faces(nf);
   halves([&](Index first, Index last) {
     for (Index f = first; f < last; ++f)
       faces[f] = {tris[f], {twins[3 * f], twins[3 * f + 1], twins[3 * f + 2]}, kUnvisited};
@@ -105,7 +106,7 @@ enum : std::uint8_t { kUnclassified = 0, kEven = 1, kOdd = 2 };
 // One level down, in input vertex ids: coarse face r = (A, B, C) with the twins of its half-edges, its children in
 // the finer level (corner at A, at B, at C, centre) and its odd vertices on AB, BC, CA.
 struct CoarseStep {
-  std::vector<Face> faces;
+  Faces faces;
   std::vector<std::array<Index, 4>> children;
   std::vector<std::array<Index, 3>> odd;
 
@@ -399,7 +400,7 @@ std::vector<CoarseStep> coarsen_all(LevelView finest, const detail::LocalOrder& 
 // The depth of a mesh given by its faces alone, in vertex ids below nv.
 int depth_of(std::span<const Triangle> tris, Index nv) {
   VertexFacts facts;
-  std::vector<Face> faces = input_faces(tris, nv, facts);
+  Faces faces = input_faces(tris, nv, facts);
   std::string reason;
   Index components = 0;
   return static_cast<int>(coarsen_all(faces, detail::LocalOrder{}, facts, nv, -1, reason, components).size());
@@ -560,7 +561,7 @@ SubdivisionHierarchy detail::recover_hierarchy_ordered(const TriangleMesh& mesh,
       clear && allow_local_order ? detail::local_order(mesh.triangles, mesh.positions) : detail::LocalOrder{};
   const std::span<const Triangle> paired = order.empty() ? std::span<const Triangle>(mesh.triangles) : order.faces;
   VertexFacts facts;
-  std::vector<Face> faces;
+  Faces faces;
   if (clear) faces = input_faces(paired, nv, facts);
   clear = clear && faces.size() == mesh.num_faces();
   SubdivisionHierarchy h;
@@ -594,7 +595,7 @@ SubdivisionHierarchy detail::recover_hierarchy_ordered(const TriangleMesh& mesh,
   if (!crawled) crawl();
   // Done with the crawl's inputs: their memory (about 40 bytes a face) serves the canonical levels, which would
   // otherwise take fresh pages.
-  faces = std::vector<Face>();
+  faces = Faces();
   facts = VertexFacts{};
   order = detail::LocalOrder{};
   // Checked from the base up: a coarse mesh that is not valid ends the hierarchy just above it.

@@ -5,7 +5,11 @@
 
 #include <cstdint>
 #include <exception>
+#include <memory>
+#include <new>
 #include <thread>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace rugosa::detail {
@@ -64,5 +68,28 @@ void counting_sort(std::size_t n, std::size_t buckets, bool parallel, Key key, P
     for (std::size_t i = part == 0 ? 0 : n / 2, end = part == 0 ? n / 2 : n; i < end; ++i) place(i, cursor[key(i)]++);
   });
 }
+
+/// An allocator that leaves a trivial type uninitialised where a vector would value-initialise it (resize(n),
+/// vector(n)), so that the threads that fill a large array touch its fresh pages first, in parallel, instead of
+/// one thread's memset. Values must be written before they are read.
+template <typename T>
+struct UninitializedAllocator : std::allocator<T> {
+  static_assert(std::is_trivially_default_constructible_v<T>);
+  template <typename U>
+  struct rebind {
+    using other = UninitializedAllocator<U>;
+  };
+  UninitializedAllocator() = default;
+  template <typename U>
+  UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
+  template <typename U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
 
 }  // namespace rugosa::detail
