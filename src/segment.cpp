@@ -61,11 +61,13 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
   for (int j : levels)
     if (j < 0 || j >= J) throw InvalidArgument(fmt::format("level {}: the analysis levels are 0 to {}", j, J - 1));
 
+  // The finest level's faces are the input's again (documented in segment.hpp); the analysis reads only the
+  // coarser levels.
+  s.hierarchy.levels[J].triangles = std::vector<Triangle>();
   t0 = std::chrono::steady_clock::now();
   // Without the input in level order (approximations[J]): the levels need only their own approximations.
   WaveletDecomposition d =
       LiftingTransform(s.hierarchy, options.lifting).analyze(level_ordered_positions(s.hierarchy, mesh), false);
-  s.hierarchy.levels[J].triangles = std::vector<Triangle>();  // the input's faces again (documented in segment.hpp)
   s.seconds_analysis = seconds_since(t0);
   RoughnessOptions ropt = options.roughness;
   ropt.keep_edge_values = false;  // only the vertex values make features

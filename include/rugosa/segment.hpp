@@ -57,8 +57,8 @@ struct LevelSegmentation {
 
 /// The pipeline's result.
 struct Segmentation {
-  /// The recovered hierarchy, without the faces of its finest level: levels[J].triangles is left empty once the
-  /// analysis is done (they are the input's faces, in the order face_order gives; 12 bytes per input face).
+  /// The recovered hierarchy, without the faces of its finest level: levels[J].triangles is left empty (they are
+  /// the input's faces, in the order face_order gives; 12 bytes per input face that the pipeline does not need).
   SubdivisionHierarchy hierarchy;
   std::vector<LevelSegmentation> levels;
   double seconds_hierarchy = 0, seconds_analysis = 0;
