@@ -79,13 +79,13 @@ Faces input_faces(std::span<const Triangle> tris, Index nv, VertexFacts& facts) 
   facts.faces.assign(nv, 0);
   facts.boundary.assign(nv, 0);
   // The twins first, on their own, and the faces after the pairing has freed its buckets: the faces then take
-  // the buckets' memory instead of fresh pages (about 100 bytes a face less at the peak than faces and buckets
+  // the buckets' memory instead of fresh pages (about 20 bytes a face less at the peak than faces and buckets
   // side by side), for one more sequential pass.
   auto twins = std::make_unique_for_overwrite<Index[]>(std::size_t{3} * nf);
   auto halves = [&](auto body) {
     detail::run_two_parts(parallel, [&](int part) { part == 0 ? body(Index{0}, nf / 2) : body(nf / 2, nf); });
   };
-  halves([&](Index first, Index last) { std::fill(&twins[3 * std::size_t{first}], &twins[3 * std::size_t{last}], kNoTwin); });
+  halves([&](Index first, Index last) { std::fill(twins.get() + 3 * std::size_t{first}, twins.get() + 3 * std::size_t{last}, kNoTwin); });
   const detail::CrowdedEdges crowded =
       detail::pair_half_edges(tris, nv, facts.faces, [&](Index h, Index t) { twins[h] = t; });
   if (detail::any_crowded(crowded)) return {};

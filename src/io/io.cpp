@@ -275,7 +275,7 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
 
 void write_labels(const std::filesystem::path& path, const std::vector<std::int32_t>& labels) {
   // A command writes one such file per level for every input face: the digits go straight into a fixed buffer
-  // (about 1 ns a label, against 6 through the general text sink).
+  // (about 2 ns a label with the write, against 6.5 through the general text sink).
   AtomicFile file(path);
   constexpr std::size_t kChunk = std::size_t{1} << 20;
   std::vector<char> buffer(kChunk + 16);
