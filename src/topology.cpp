@@ -1,10 +1,12 @@
 // Linear-time adjacency of an indexed triangle mesh. Edges are found by bucketing half-edges on their
 // smaller endpoint (a counting sort), so no hash map and no global sort is needed.
 
+#include <rugosa/errors.hpp>
 #include <rugosa/topology.hpp>
 
 #include <algorithm>
 #include <cassert>
+#include <fmt/format.h>
 #include <numeric>
 
 namespace rugosa {
@@ -154,7 +156,14 @@ MeshTopology build_topology(std::span<const Triangle> triangles, Index nv) {
 
 MeshTopology build_topology(std::span<const Triangle> triangles, Index nv, std::span<const std::array<Index, 2>> edges,
                             std::span<const std::array<Index, 3>> face_edges) {
-  assert(face_edges.size() == triangles.size());
+  // The cheap checks of the numbering's shape (that it is the numbering of these triangles is the caller's word).
+  if (face_edges.size() != triangles.size())
+    throw InvalidArgument(fmt::format("{} face-edge rows for {} triangles", face_edges.size(), triangles.size()));
+  for (const auto& [a, b] : edges)
+    if (a >= nv || b >= nv) throw InvalidArgument(fmt::format("edge {{{}, {}}} past the {} vertices", a, b, nv));
+  for (const auto& row : face_edges)
+    for (Index e : row)
+      if (e >= edges.size()) throw InvalidArgument(fmt::format("face edge {} past the {} edges", e, edges.size()));
   const Index nf = static_cast<Index>(triangles.size());
   MeshTopology topo;
   topo.edges.assign(edges.begin(), edges.end());
@@ -165,7 +174,6 @@ MeshTopology build_topology(std::span<const Triangle> triangles, Index nv, std::
   // build_topology() puts them (by corner 3 f + k).
   for (Index f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) {
-      assert(face_edges[f][k] < edges.size());
       add_edge_face(topo, face_edges[f][k], f);
     }
   std::sort(topo.extra_edge_faces.begin(), topo.extra_edge_faces.end());  // in edge order, as build_topology()'s

@@ -1,5 +1,6 @@
 #include "test_helpers.hpp"
 
+#include <rugosa/errors.hpp>
 #include <rugosa/examples.hpp>
 #include <rugosa/subdivision.hpp>
 #include <rugosa/topology.hpp>
@@ -143,4 +144,13 @@ TEST(Topology, FromAKnownNumberingIsBuildTopology) {
   EXPECT_EQ(t.extra_edge_faces[0][1], 5u);
   EXPECT_EQ(t.extra_edge_faces[1][1], 2u);
   EXPECT_EQ(t.valence(8), 0u);
+  // A numbering of the wrong shape is refused.
+  const std::vector<std::array<Index, 3>> short_rows(n.face_edges.begin(), n.face_edges.end() - 1);
+  EXPECT_THROW(build_topology(fan, 9, n.edges, short_rows), InvalidArgument);
+  std::vector<std::array<Index, 3>> bad_row = n.face_edges;
+  bad_row[2][1] = static_cast<Index>(n.edges.size());
+  EXPECT_THROW(build_topology(fan, 9, n.edges, bad_row), InvalidArgument);
+  std::vector<std::array<Index, 2>> bad_edge = n.edges;
+  bad_edge.back()[1] = 9;
+  EXPECT_THROW(build_topology(fan, 9, bad_edge, n.face_edges), InvalidArgument);
 }

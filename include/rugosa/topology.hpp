@@ -55,6 +55,7 @@ MeshTopology build_topology(std::span<const Triangle> triangles, Index num_verti
 /// The same from an edge numbering that is already known, as a SubdivisionHierarchy keeps one for its levels
 /// (see level_topology()): no sort, about a third of the time on a large mesh. \pre `edges` and `face_edges` are
 /// what number_edges(triangles, num_vertices) gives; the result is then build_topology(triangles, num_vertices).
+/// \throw InvalidArgument when the sizes disagree, an edge id is past `edges` or an endpoint past the vertices.
 MeshTopology build_topology(std::span<const Triangle> triangles, Index num_vertices,
                             std::span<const std::array<Index, 2>> edges, std::span<const std::array<Index, 3>> face_edges);
 
