@@ -16,10 +16,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <fmt/format.h>
 #include <memory>
 #include <optional>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 namespace rugosa::cli {
 namespace {
@@ -125,6 +127,45 @@ void run_segment(const SegmentSettings& s) {
                              {"color_level", color_level}};
     summary["seconds"] = {{"read", seconds_read}, {"hierarchy", seg.seconds_hierarchy}, {"analysis", seg.seconds_analysis}};
     if (remeshed) summary["seconds"]["remesh"] = seconds_remesh;
+    const RenderOptions view{.yaw = s.view[0] * M_PI / 180, .pitch = s.view[1] * M_PI / 180};
+    // The input coloured by one level (the largest file), written on a second thread beside the levels' files.
+    auto write_input_coloured = [&] {
+      const LevelSegmentation& L =
+          *std::find_if(seg.levels.begin(), seg.levels.end(), [&](const auto& l) { return l.level == color_level; });
+      const auto colors = region_colors(L.merged.borders, L.merged.regions.count, s.seed);
+      MeshAttributes in;
+      std::vector<int> on_input = labels_on_input(seg, L);
+      in.face_colors.reserve(on_input.size());
+      for (int r : on_input) in.face_colors.push_back(colors[r]);
+      in.face_integers.push_back({"label", std::move(on_input)});
+      write_mesh(tmp / "input-segmented.ply", mesh, in);
+      if (s.snapshots) write_png(tmp / "input-segmented.png", render(mesh, in.face_colors, {}, view));
+      if (remeshed) {
+        // Each original face takes the label of the remeshed surface nearest to its centroid.
+        const std::vector<int> back = transfer_face_labels(mesh, in.face_integers[0].values, file.mesh);
+        MeshAttributes orig;
+        for (int r : back) orig.face_colors.push_back(colors[r]);
+        orig.face_integers.push_back({"label", std::vector<std::int32_t>(back.begin(), back.end())});
+        write_mesh(tmp / "original-segmented.ply", file.mesh, orig);
+        write_labels(tmp / "labels-on-original.seg", orig.face_integers[0].values);
+        if (s.snapshots) write_png(tmp / "original-segmented.png", render(file.mesh, orig.face_colors, {}, view));
+      }
+    };
+    std::exception_ptr input_error;
+    std::thread input_writer([&] {
+      try {
+        write_input_coloured();
+      } catch (...) {
+        input_error = std::current_exception();
+      }
+    });
+    // Joined on every way out of the levels' loop, then its error (if any) is rethrown.
+    struct Join {
+      std::thread& t;
+      ~Join() {
+        if (t.joinable()) t.join();
+      }
+    } join{input_writer};
     nlohmann::ordered_json levels = nlohmann::ordered_json::array();
     for (const LevelSegmentation& L : seg.levels) {
       const std::filesystem::path ldir = tmp / fmt::format("level{}", L.level);
@@ -138,29 +179,9 @@ void run_segment(const SegmentSettings& s) {
         a.vertex_scalars.push_back({measure_name(L.measures[m]), L.measure_values[m]});
       a.vertex_integers.push_back({"class", std::vector<std::int32_t>(L.clustering.label.begin(), L.clustering.label.end())});
       write_mesh(ldir / "mesh.ply", L.mesh, a);
-      const RenderOptions view{.yaw = s.view[0] * M_PI / 180, .pitch = s.view[1] * M_PI / 180};
       if (s.snapshots) write_level_snapshots(ldir, L, a, view);
       write_labels(ldir / "labels.seg", labels);
-      std::vector<int> on_input = labels_on_input(seg, L);
-      write_labels(ldir / "labels-on-input.seg", on_input);
-      if (L.level == color_level) {
-        MeshAttributes in;
-        in.face_colors.reserve(on_input.size());
-        for (int r : on_input) in.face_colors.push_back(colors[r]);
-        in.face_integers.push_back({"label", std::move(on_input)});
-        write_mesh(tmp / "input-segmented.ply", mesh, in);
-        if (s.snapshots) write_png(tmp / "input-segmented.png", render(mesh, in.face_colors, {}, view));
-        if (remeshed) {
-          // Each original face takes the label of the remeshed surface nearest to its centroid.
-          const std::vector<int> back = transfer_face_labels(mesh, in.face_integers[0].values, file.mesh);
-          MeshAttributes orig;
-          for (int r : back) orig.face_colors.push_back(colors[r]);
-          orig.face_integers.push_back({"label", std::vector<std::int32_t>(back.begin(), back.end())});
-          write_mesh(tmp / "original-segmented.ply", file.mesh, orig);
-          write_labels(tmp / "labels-on-original.seg", orig.face_integers[0].values);
-          if (s.snapshots) write_png(tmp / "original-segmented.png", render(file.mesh, orig.face_colors, {}, view));
-        }
-      }
+      write_labels(ldir / "labels-on-input.seg", labels_on_input(seg, L));
       // Per region: faces, area, mean roughness (the mean of the first feature over its faces' vertices).
       const int R = L.merged.regions.count;
       std::vector<std::size_t> faces(R, 0);
@@ -186,6 +207,8 @@ void run_segment(const SegmentSettings& s) {
       if (verbose)
         std::fprintf(stderr, "rugosa: level %d: %d clusters, %d regions\n", L.level, L.clustering.count, R);
     }
+    input_writer.join();
+    if (input_error) std::rethrow_exception(input_error);
     summary["levels"] = levels;
     // Everything done in the output folder: region statistics, colours and every file but summary.json.
     const auto now = std::chrono::steady_clock::now();

@@ -4,11 +4,14 @@
 #include <rugosa/io.hpp>
 #include <rugosa/wavelet_io.hpp>
 
+#include <atomic>
+#include <cerrno>
 #include <cstring>
 #include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace rugosa {
@@ -54,11 +57,16 @@ std::string order_header(std::size_t nv, std::size_t nf) {
 }  // namespace
 
 fs::path scratch_folder_for(const fs::path& dir) {
+  // Mode 0777 through the umask, as mkdir gives (mkdtemp's 0700 would stay on the renamed folder).
+  static std::atomic<std::uint64_t> counter{0};
   const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
-  std::string tmpl = (parent / ("." + dir.filename().string() + ".tmp-XXXXXX")).string();
-  if (::mkdtemp(tmpl.data()) == nullptr)
-    throw OutputError(fmt::format("{}: cannot create a folder next to it: {}", dir.string(), std::strerror(errno)));
-  return tmpl;
+  for (int attempt = 0;; ++attempt) {
+    const std::string name =
+        (parent / fmt::format(".{}.tmp-{}-{}", dir.filename().string(), ::getpid(), counter.fetch_add(1))).string();
+    if (::mkdir(name.c_str(), 0777) == 0) return name;
+    if (errno != EEXIST || attempt == 100)
+      throw OutputError(fmt::format("{}: cannot create a folder next to it: {}", dir.string(), std::strerror(errno)));
+  }
 }
 
 void move_files_into(const fs::path& from, const fs::path& to) {

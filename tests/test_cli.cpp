@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <set>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -398,6 +399,14 @@ TEST_F(Cli, SegmentWritesEveryLevelAndTheInputColoured) {
     EXPECT_NE(ply.find("property uchar red"), std::string::npos);
   }
   EXPECT_EQ(rugosa::read_mesh(out / "input-segmented.ply").mesh.num_faces(), input.num_faces());
+  // Folders and files get the modes mkdir and creat would give under the user's umask (the command inherits it).
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  auto mode = [](const fs::path& p) { return static_cast<mode_t>(fs::status(p).permissions()) & 0777; };
+  EXPECT_EQ(mode(out), 0777 & ~mask);
+  EXPECT_EQ(mode(out / "level1"), 0777 & ~mask);
+  EXPECT_EQ(mode(out / "input-segmented.ply"), 0666 & ~mask);
+  EXPECT_EQ(mode(out / "level1" / "labels.seg"), 0666 & ~mask);
   const fs::path tetra = tetrahedron_file();
   const CliResult bad = run("segment \"" + tetra.string() + "\" -o \"" + (dir_ / "t").string() + "\"");
   EXPECT_EQ(bad.code, 2);

@@ -7,6 +7,9 @@
 #include <bit>
 #include <fstream>
 #include <cstring>
+#include <sys/stat.h>
+#include <thread>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 using namespace rugosa;
@@ -292,6 +295,33 @@ TEST(Labels, WriteAndReadBack) {
     for (std::int32_t l : many) bytes += std::to_string(l).size() + 1;
     return bytes;
   }());
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Labels, FilesGetTheUmasksModeAndTwoThreadsCanWriteAtOnce) {
+  const auto dir = std::filesystem::temp_directory_path() / "rugosa_labels_mode_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const mode_t old = ::umask(027);
+  write_labels(dir / "m.seg", {1, 2});
+  ::umask(old);
+  EXPECT_EQ(std::filesystem::status(dir / "m.seg").permissions(),
+            std::filesystem::perms::owner_read | std::filesystem::perms::owner_write | std::filesystem::perms::group_read);
+  // Two threads writing files into one folder (as `rugosa segment` does): every file whole, no temporary left.
+  auto write_some = [&](int t) {
+    for (int i = 0; i < 40; ++i) write_labels(dir / fmt::format("t{}-{}.seg", t, i), {t, i});
+  };
+  std::thread other(write_some, 1);
+  write_some(0);
+  other.join();
+  std::size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    ++files;
+    EXPECT_NE(entry.path().filename().string()[0], '.') << entry.path();
+  }
+  EXPECT_EQ(files, 81u);
+  for (int t = 0; t < 2; ++t)
+    for (int i = 0; i < 40; ++i) EXPECT_EQ(read_labels(dir / fmt::format("t{}-{}.seg", t, i)), (std::vector<std::int32_t>{t, i}));
   std::filesystem::remove_all(dir);
 }
 

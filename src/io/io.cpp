@@ -6,6 +6,7 @@
 #include <rugosa/io.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -204,13 +205,16 @@ void encode_into(io_detail::ByteSink& sink, const TriangleMesh& mesh, MeshFormat
 class AtomicFile {
  public:
   explicit AtomicFile(const std::filesystem::path& path) : path_(path) {
+    // Mode 0666 through the umask, as a plain creat() would give. (Not mkstemp and then reading the umask: that
+    // means setting it, which races with other threads creating files.)
+    static std::atomic<std::uint64_t> counter{0};
     const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-    tmp_ = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
-    fd_ = ::mkstemp(tmp_.data());
-    if (fd_ < 0) throw OutputError(fmt::format("{}: cannot create: {}", path.string(), std::strerror(errno)));
-    const mode_t mask = ::umask(0);
-    ::umask(mask);
-    ::fchmod(fd_, 0666 & ~mask);
+    for (int attempt = 0; fd_ < 0; ++attempt) {
+      tmp_ = (dir / fmt::format(".{}.tmp-{}-{}", path.filename().string(), ::getpid(), counter.fetch_add(1))).string();
+      fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+      if (fd_ < 0 && (errno != EEXIST || attempt == 100))
+        throw OutputError(fmt::format("{}: cannot create: {}", path.string(), std::strerror(errno)));
+    }
   }
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
