@@ -75,23 +75,22 @@ constexpr Index kCorner = kInvalidIndex - 1;
 // two faces.
 Faces input_faces(std::span<const Triangle> tris, Index nv, VertexFacts& facts) {
   const Index nf = static_cast<Index>(tris.size());
-  const bool parallel = nf >= (Index{1} << 16);
+  constexpr std::size_t kMinParallel = std::size_t{1} << 16;
   facts.faces.assign(nv, 0);
   facts.boundary.assign(nv, 0);
   // The twins first, on their own, and the faces after the pairing has freed its buckets: the faces then take
   // the buckets' memory instead of fresh pages (about 20 bytes a face less at the peak than faces and buckets
   // side by side), for one more sequential pass.
   auto twins = std::make_unique_for_overwrite<Index[]>(std::size_t{3} * nf);
-  auto halves = [&](auto body) {
-    detail::run_two_parts(parallel, [&](int part) { part == 0 ? body(Index{0}, nf / 2) : body(nf / 2, nf); });
-  };
-  halves([&](Index first, Index last) { std::fill(twins.get() + 3 * std::size_t{first}, twins.get() + 3 * std::size_t{last}, kNoTwin); });
+  detail::for_two_halves(nf, kMinParallel, [&](std::size_t first, std::size_t last) {
+    std::fill(twins.get() + 3 * first, twins.get() + 3 * last, kNoTwin);
+  });
   const detail::CrowdedEdges crowded =
       detail::pair_half_edges(tris, nv, facts.faces, [&](Index h, Index t) { twins[h] = t; });
   if (detail::any_crowded(crowded)) return {};
   Faces faces(nf);
-  halves([&](Index first, Index last) {
-    for (Index f = first; f < last; ++f)
+  detail::for_two_halves(nf, kMinParallel, [&](std::size_t first, std::size_t last) {
+    for (std::size_t f = first; f < last; ++f)
       faces[f] = {tris[f], {twins[3 * f], twins[3 * f + 1], twins[3 * f + 2]}, kUnvisited};
   });
   twins.reset();
