@@ -2,8 +2,10 @@
 // Tiny meshes built in code for the tests.
 
 #include <rugosa/mesh.hpp>
+#include <rugosa/topology.hpp>
 
 #include <algorithm>
+#include <gtest/gtest.h>
 #include <numeric>
 #include <random>
 #include <vector>
@@ -45,6 +47,19 @@ inline std::vector<std::array<std::array<double, 3>, 3>> face_set(const Triangle
   }
   std::sort(faces.begin(), faces.end());
   return faces;
+}
+
+// Every array of two adjacencies equal (one failure per array that differs).
+inline void expect_same_topology(const MeshTopology& a, const MeshTopology& b) {
+  EXPECT_EQ(a.edges, b.edges);
+  EXPECT_EQ(a.face_edges, b.face_edges);
+  EXPECT_EQ(a.edge_faces, b.edge_faces);
+  EXPECT_EQ(a.edge_face_count, b.edge_face_count);
+  EXPECT_EQ(a.extra_edge_faces, b.extra_edge_faces);
+  EXPECT_EQ(a.vertex_edge_offsets, b.vertex_edge_offsets);
+  EXPECT_EQ(a.vertex_edges, b.vertex_edges);
+  EXPECT_EQ(a.vertex_face_offsets, b.vertex_face_offsets);
+  EXPECT_EQ(a.vertex_faces, b.vertex_faces);
 }
 
 }  // namespace rugosa::test

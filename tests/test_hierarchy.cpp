@@ -232,18 +232,12 @@ TEST(Hierarchy, LevelTopologyIsTheLevelsOwnAdjacency) {
   // From the kept edge numbering (levels 0..J-1) or from scratch (level J), on recovered and built hierarchies.
   auto expect_levels = [](const SubdivisionHierarchy& h) {
     for (int j = 0; j <= h.depth(); ++j) {
+      SCOPED_TRACE(j);
       const HierarchyLevel& L = h.levels[j];
-      EXPECT_EQ(L.face_edges.size(), j < h.depth() ? L.triangles.size() : 0u) << j;
-      const MeshTopology a = level_topology(h, j), b = build_topology(L.triangles, L.num_vertices);
-      EXPECT_EQ(a.edges, b.edges) << j;
-      EXPECT_EQ(a.face_edges, b.face_edges) << j;
-      EXPECT_EQ(a.edge_faces, b.edge_faces) << j;
-      EXPECT_EQ(a.edge_face_count, b.edge_face_count) << j;
-      EXPECT_EQ(a.vertex_edge_offsets, b.vertex_edge_offsets) << j;
-      EXPECT_EQ(a.vertex_edges, b.vertex_edges) << j;
-      EXPECT_EQ(a.vertex_face_offsets, b.vertex_face_offsets) << j;
-      EXPECT_EQ(a.vertex_faces, b.vertex_faces) << j;
-      EXPECT_EQ(a.num_edges(), L.num_edges) << j;
+      EXPECT_EQ(L.face_edges.size(), j < h.depth() ? L.triangles.size() : 0u);
+      const MeshTopology a = level_topology(h, j);
+      test::expect_same_topology(a, build_topology(L.triangles, L.num_vertices));
+      EXPECT_EQ(a.num_edges(), L.num_edges);
     }
   };
   for (ExampleShape shape : {ExampleShape::Sphere, ExampleShape::Torus, ExampleShape::Patch}) {

@@ -113,32 +113,18 @@ TEST(Topology, NumberEdgesIsBuildTopologysNumbering) {
   EXPECT_EQ(n.edges[0], (std::array<Index, 2>{0, 1}));
 }
 
-namespace {
-void expect_same_topology(const MeshTopology& a, const MeshTopology& b) {
-  EXPECT_EQ(a.edges, b.edges);
-  EXPECT_EQ(a.face_edges, b.face_edges);
-  EXPECT_EQ(a.edge_faces, b.edge_faces);
-  EXPECT_EQ(a.edge_face_count, b.edge_face_count);
-  EXPECT_EQ(a.extra_edge_faces, b.extra_edge_faces);
-  EXPECT_EQ(a.vertex_edge_offsets, b.vertex_edge_offsets);
-  EXPECT_EQ(a.vertex_edges, b.vertex_edges);
-  EXPECT_EQ(a.vertex_face_offsets, b.vertex_face_offsets);
-  EXPECT_EQ(a.vertex_faces, b.vertex_faces);
-}
-}  // namespace
-
 TEST(Topology, FromAKnownNumberingIsBuildTopology) {
   for (ExampleShape shape : {ExampleShape::Sphere, ExampleShape::Torus, ExampleShape::Patch}) {
     const TriangleMesh m = shuffled(make_example(shape, {.levels = 2}).mesh, 5);
     const EdgeNumbering n = number_edges(m.triangles, m.num_vertices());
-    expect_same_topology(build_topology(m.triangles, m.num_vertices(), n.edges, n.face_edges), build_topology(m));
+    test::expect_same_topology(build_topology(m.triangles, m.num_vertices(), n.edges, n.face_edges), build_topology(m));
   }
   // Four faces on one edge, listed out of edge order (the extra faces come in edge order all the same), and an
   // unused vertex.
   const std::vector<Triangle> fan = {{2, 3, 5}, {3, 2, 6}, {2, 3, 7}, {0, 1, 2}, {1, 0, 3}, {0, 1, 4}};
   const EdgeNumbering n = number_edges(fan, 9);
   const MeshTopology t = build_topology(fan, 9, n.edges, n.face_edges);
-  expect_same_topology(t, build_topology(fan, 9));
+  test::expect_same_topology(t, build_topology(fan, 9));
   ASSERT_EQ(t.extra_edge_faces.size(), 2u);  // edge {0, 1}: face 5, then edge {2, 3}: face 2
   EXPECT_EQ(t.edges[t.extra_edge_faces[0][0]], (std::array<Index, 2>{0, 1}));
   EXPECT_EQ(t.extra_edge_faces[0][1], 5u);
