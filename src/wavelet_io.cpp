@@ -1,11 +1,11 @@
 // Wavelet decompositions on disk (format in include/rugosa/wavelet_io.hpp).
 
+#include "io/io_internal.hpp"
+
 #include <rugosa/errors.hpp>
 #include <rugosa/io.hpp>
 #include <rugosa/wavelet_io.hpp>
 
-#include <atomic>
-#include <cerrno>
 #include <cstring>
 #include <fmt/format.h>
 #include <fstream>
@@ -58,15 +58,8 @@ std::string order_header(std::size_t nv, std::size_t nf) {
 
 fs::path scratch_folder_for(const fs::path& dir) {
   // Mode 0777 through the umask, as mkdir gives (mkdtemp's 0700 would stay on the renamed folder).
-  static std::atomic<std::uint64_t> counter{0};
-  const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
-  for (int attempt = 0;; ++attempt) {
-    const std::string name =
-        (parent / fmt::format(".{}.tmp-{}-{}", dir.filename().string(), ::getpid(), counter.fetch_add(1))).string();
-    if (::mkdir(name.c_str(), 0777) == 0) return name;
-    if (errno != EEXIST || attempt == 100)
-      throw OutputError(fmt::format("{}: cannot create a folder next to it: {}", dir.string(), std::strerror(errno)));
-  }
+  return io_detail::make_scratch_next_to(dir, "cannot create a folder next to it",
+                                         [](const std::string& name) { return ::mkdir(name.c_str(), 0777) == 0; });
 }
 
 void move_files_into(const fs::path& from, const fs::path& to) {

@@ -200,6 +200,23 @@ void encode_into(io_detail::ByteSink& sink, const TriangleMesh& mesh, MeshFormat
   throw InvalidArgument("unknown mesh format");
 }
 
+}  // namespace
+
+std::string io_detail::make_scratch_next_to(const std::filesystem::path& path, const char* what,
+                                            const std::function<bool(const std::string&)>& create) {
+  static std::atomic<std::uint64_t> counter{0};
+  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  for (int attempt = 0;; ++attempt) {
+    const std::string name =
+        (dir / fmt::format(".{}.tmp-{}-{}", path.filename().string(), ::getpid(), counter.fetch_add(1))).string();
+    if (create(name)) return name;
+    if (errno != EEXIST || attempt == 100)
+      throw OutputError(fmt::format("{}: {}: {}", path.string(), what, std::strerror(errno)));
+  }
+}
+
+namespace {
+
 // A file written under a temporary name next to its destination and renamed when complete, so that readers
 // never see part of it; removed if anything fails first.
 class AtomicFile {
@@ -207,14 +224,10 @@ class AtomicFile {
   explicit AtomicFile(const std::filesystem::path& path) : path_(path) {
     // Mode 0666 through the umask, as a plain creat() would give. (Not mkstemp and then reading the umask: that
     // means setting it, which races with other threads creating files.)
-    static std::atomic<std::uint64_t> counter{0};
-    const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-    for (int attempt = 0; fd_ < 0; ++attempt) {
-      tmp_ = (dir / fmt::format(".{}.tmp-{}-{}", path.filename().string(), ::getpid(), counter.fetch_add(1))).string();
-      fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-      if (fd_ < 0 && (errno != EEXIST || attempt == 100))
-        throw OutputError(fmt::format("{}: cannot create: {}", path.string(), std::strerror(errno)));
-    }
+    tmp_ = io_detail::make_scratch_next_to(path, "cannot create", [&](const std::string& name) {
+      fd_ = ::open(name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+      return fd_ >= 0;
+    });
   }
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;

@@ -7,11 +7,19 @@
 #include <algorithm>
 #include <charconv>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <string_view>
 
 namespace rugosa::io_detail {
+
+// Makes a scratch file or folder next to `path`, named `.NAME.tmp-PID-N`: create(name) makes it and returns false
+// (errno set) when it cannot; a name already taken is passed over for the next N. Returns the name made.
+// \throw OutputError "PATH: WHAT: reason" for any other failure. Lets the kernel apply the umask to the mode
+// create() asks for (mkstemp and mkdtemp force 0600 and 0700).
+std::string make_scratch_next_to(const std::filesystem::path& path, const char* what,
+                                 const std::function<bool(const std::string&)>& create);
 
 // A token from a file, quoted for a one-line message: at most 16 characters, unprintable bytes as '.'.
 inline std::string quote_token(std::string_view token) {
