@@ -19,6 +19,7 @@ void add_remesh_command(CLI::App& app) {
     int levels = 4;
     std::size_t base_faces = 0;
     double max_hausdorff = 0.5;
+    int unfold_rounds = 1;
     bool json = false;
   };
   auto s = std::make_shared<Settings>();
@@ -34,10 +35,18 @@ void add_remesh_command(CLI::App& app) {
                   "Target Hausdorff distance in % of the bounding-box diagonal for the automatic base (0: one try)")
       ->default_val(0.5)
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--unfold-rounds", s->unfold_rounds,
+                  "While faces are flipped: rounds of splitting the base faces they descend from and remeshing again "
+                  "(each about as long as one remeshing; kept only where fewer faces flip)")
+      ->default_val(1)
+      ->check(CLI::Range(0, 16));
   cmd->add_flag("--json", s->json, "Print the quality report as one JSON object");
   cmd->callback([s] {
     const MeshFile file = read_mesh(s->input);
-    const RemeshResult r = remesh_with_progress(file.mesh, s->input, {.levels = s->levels, .base_faces = s->base_faces, .max_hausdorff_percent = s->max_hausdorff});
+    const RemeshResult r = remesh_with_progress(file.mesh, s->input, {.levels = s->levels,
+                                                                              .base_faces = s->base_faces,
+                                                                              .max_hausdorff_percent = s->max_hausdorff,
+                                                                              .unfold_rounds = s->unfold_rounds});
     write_mesh(s->output, r.mesh);
     const nlohmann::ordered_json report = remesh_report(file.mesh, r, s->levels);
     if (s->json)

@@ -5,6 +5,7 @@
 #include <rugosa/validation.hpp>
 
 #include <cstdio>
+#include <memory>
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -15,15 +16,15 @@ RemeshResult remesh_with_progress(const TriangleMesh& input, const std::string& 
   options.check_manifold = false;
   if (input.num_faces() >= 20000) {
     const bool tty = isatty(fileno(stderr)) != 0;
-    options.progress = [tty, last = -1, attempt = 1](double f) mutable {
+    auto last = std::make_shared<int>(-1);  // the percentage shown last
+    options.restarted = [tty, last](const std::string& why) {
+      std::fprintf(stderr, "%srugosa: %s\n", tty && *last >= 0 && *last < 100 ? "\n" : "", why.c_str());
+      *last = -1;
+    };
+    options.progress = [tty, last](double f) {
       const int pc = static_cast<int>(f * 100);
-      if (pc < last) {  // a new attempt over a finer base mesh
-        std::fprintf(stderr, "%srugosa: the Hausdorff distance is above the target: again with a base twice as fine "
-                     "(attempt %d)\n", tty ? "\n" : "", ++attempt);
-        last = -1;
-      }
-      if (pc == last || (!tty && pc / 25 == last / 25 && pc != 100)) return;
-      last = pc;
+      if (pc == *last || (!tty && pc / 25 == *last / 25 && pc != 100)) return;
+      *last = pc;
       const int bar = pc * 30 / 100;
       std::fprintf(stderr, "%srugosa: remeshing [%.*s%*s] %3d%%%s", tty ? "\r" : "", bar,
                    "##############################", 30 - bar, "", pc, tty && pc < 100 ? "" : "\n");
@@ -47,7 +48,7 @@ nlohmann::ordered_json remesh_report(const TriangleMesh& input, const RemeshResu
   const RemeshQuality& q = r.quality;
   return {{"levels", levels},
           {"recovered_levels", recovered_levels},
-          {"base", {{"vertices", r.base.num_vertices()}, {"faces", r.base.num_faces()}, {"attempts", r.attempts}}},
+          {"base", {{"vertices", r.base.num_vertices()}, {"faces", r.base.num_faces()}, {"attempts", r.attempts}, {"unfolded", r.unfolded}}},
           {"output", {{"vertices", r.mesh.num_vertices()}, {"faces", r.mesh.num_faces()}}},
           {"hausdorff_percent_of_diagonal",
            {{"max", q.max_percent},

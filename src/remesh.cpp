@@ -86,37 +86,92 @@ bool base_face_folds(int levels, const std::vector<Vec3>& x, const Triangle& t, 
   return false;
 }
 
+// A base mesh under edits that keep it manifold: its directed edges, for the face across an edge.
+class BaseEdit {
+ public:
+  explicit BaseEdit(TriangleMesh& base) : base_(base) {
+    for (Index f = 0; f < base_.num_faces(); ++f) insert(f);
+  }
+  // The face on the other side of a -> b (the one with b -> a), or kInvalidIndex on a boundary.
+  Index across(Index a, Index b) const {
+    const auto it = half_.find(key(b, a));
+    return it == half_.end() ? kInvalidIndex : it->second;
+  }
+  bool has_edge(Index a, Index b) const { return half_.count(key(a, b)) || half_.count(key(b, a)); }
+  static Index third(const Triangle& u, Index a, Index b) {
+    for (Index v : u)
+      if (v != a && v != b) return v;
+    return u[0];
+  }
+  // Flips edge k of face f with its other face g, into (a, d, c) and (d, b, c).
+  void flip(Index f, Index g, const Triangle& f_new, const Triangle& g_new) {
+    erase(f);  // both before inserting: the two faces swap the directed edges a -> d and b -> c
+    erase(g);
+    base_.triangles[f] = f_new;
+    base_.triangles[g] = g_new;
+    insert(f);
+    insert(g);
+  }
+  // Splits edge k of face f = (a, b, c) and its other face g = (b, a, d), if any, at new vertex m (the last one).
+  void split(Index f, int k, Index g) {
+    const Triangle t = base_.triangles[f];
+    const Index a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3], m = base_.num_vertices() - 1;
+    if (g != kInvalidIndex) {
+      const Index d = third(base_.triangles[g], a, b);
+      replace(g, {b, m, d});
+      add({m, a, d});
+    }
+    replace(f, {a, m, c});
+    add({m, b, c});
+  }
+
+ private:
+  static std::uint64_t key(Index a, Index b) { return (std::uint64_t{a} << 32) | b; }
+  void insert(Index f) {
+    const Triangle& t = base_.triangles[f];
+    for (int k = 0; k < 3; ++k) half_[key(t[k], t[(k + 1) % 3])] = f;
+  }
+  void erase(Index f) {
+    const Triangle& t = base_.triangles[f];
+    for (int k = 0; k < 3; ++k) half_.erase(key(t[k], t[(k + 1) % 3]));
+  }
+  void replace(Index f, const Triangle& t) {
+    erase(f);
+    base_.triangles[f] = t;
+    insert(f);
+  }
+  void add(const Triangle& t) {
+    base_.triangles.push_back(t);
+    insert(base_.num_faces() - 1);
+  }
+  TriangleMesh& base_;
+  std::unordered_map<std::uint64_t, Index> half_;  // directed edge a -> b to its face
+};
+
+// The longest edge of t, as its index k (from t[k] to t[k + 1]).
+int longest_edge(const std::vector<Vec3>& x, const Triangle& t) {
+  int k = 0;
+  for (int i = 1; i < 3; ++i)
+    if ((x[t[(i + 1) % 3]] - x[t[i]]).squaredNorm() > (x[t[(k + 1) % 3]] - x[t[k]]).squaredNorm()) k = i;
+  return k;
+}
+
+// The surface point nearest the midpoint of edge k of f, among the input faces facing the way f and g do.
+Vec3 split_point(const TriangleMesh& base, const Surface& surface, Index f, int k, Index g) {
+  const Triangle& t = base.triangles[f];
+  const Vec3 mid = (base.positions[t[k]] + base.positions[t[(k + 1) % 3]]) / 2.0;
+  Vec3 facing = raw_normal(base.positions, t);
+  if (g != kInvalidIndex) facing += raw_normal(base.positions, base.triangles[g]);
+  return surface.closest_facing(mid, facing).point;
+}
+
 // Repairs folding base faces: flips one of their edges where both new faces pass (a flip keeps the genus and the
 // manifold; the new edge must not exist yet), else splits their longest edge at the surface point nearest its
 // midpoint, which refines the base where a thin part needs it. A few linear passes; splits add at most an eighth
 // of the faces.
 void repair_folding_base_faces(TriangleMesh& base, const Surface& surface, int levels) {
-  auto key = [](Index a, Index b) { return (std::uint64_t{a} << 32) | b; };
-  std::unordered_map<std::uint64_t, Index> half;  // directed edge a -> b to its face
-  auto insert = [&](Index f) {
-    const Triangle& t = base.triangles[f];
-    for (int k = 0; k < 3; ++k) half[key(t[k], t[(k + 1) % 3])] = f;
-  };
-  auto erase = [&](Index f) {
-    const Triangle& t = base.triangles[f];
-    for (int k = 0; k < 3; ++k) half.erase(key(t[k], t[(k + 1) % 3]));
-  };
-  auto replace = [&](Index f, const Triangle& t) {
-    erase(f);
-    base.triangles[f] = t;
-    insert(f);
-  };
-  auto add = [&](const Triangle& t) {
-    base.triangles.push_back(t);
-    insert(base.num_faces() - 1);
-  };
-  auto third = [](const Triangle& u, Index a, Index b) {
-    for (Index v : u)
-      if (v != a && v != b) return v;
-    return u[0];
-  };
+  BaseEdit edit(base);
   auto bad = [&](const Triangle& t) { return base_face_folds(levels, base.positions, t, surface); };
-  for (Index f = 0; f < base.num_faces(); ++f) insert(f);
   std::size_t splits_left = base.num_faces() / 8;
   for (int pass = 0; pass < 8; ++pass) {
     bool changed = false;
@@ -126,33 +181,22 @@ void repair_folding_base_faces(TriangleMesh& base, const Surface& surface, int l
       for (int k = 0; k < 3 && !flipped; ++k) {
         const Triangle t = base.triangles[f];
         const Index a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
-        const auto other = half.find(key(b, a));
-        if (other == half.end()) continue;  // a boundary edge
-        const Index g = other->second;
-        const Index d = third(base.triangles[g], a, b);
-        if (d == c || half.count(key(c, d)) || half.count(key(d, c))) continue;  // the new edge exists already
+        const Index g = edit.across(a, b);
+        if (g == kInvalidIndex) continue;  // a boundary edge
+        const Index d = BaseEdit::third(base.triangles[g], a, b);
+        if (d == c || edit.has_edge(c, d)) continue;  // the new edge exists already
         const Triangle f_new{a, d, c}, g_new{d, b, c};
         if (bad(f_new) || bad(g_new)) continue;
-        erase(f);  // both before inserting: the two faces swap the directed edges a -> d and b -> c
-        erase(g);
-        base.triangles[f] = f_new;
-        base.triangles[g] = g_new;
-        insert(f);
-        insert(g);
+        edit.flip(f, g, f_new, g_new);
         flipped = changed = true;
       }
       if (flipped || splits_left == 0) continue;
       // Split the longest edge (a, b) of f = (a, b, c) and of its other face g = (b, a, d), if any.
       const Triangle t = base.triangles[f];
-      int k = 0;
-      for (int i = 1; i < 3; ++i)
-        if ((base.positions[t[(i + 1) % 3]] - base.positions[t[i]]).squaredNorm() >
-            (base.positions[t[(k + 1) % 3]] - base.positions[t[k]]).squaredNorm())
-          k = i;
+      const int k = longest_edge(base.positions, t);
       const Index a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
-      const auto other = half.find(key(b, a));
-      const Index g = other != half.end() ? other->second : kInvalidIndex;
-      const Index d = g != kInvalidIndex ? third(base.triangles[g], a, b) : kInvalidIndex;
+      const Index g = edit.across(a, b);
+      const Index d = g != kInvalidIndex ? BaseEdit::third(base.triangles[g], a, b) : kInvalidIndex;
       const Index m = base.num_vertices();
       // Kept only if fewer of the faces fold than before: at the surface point nearest the midpoint, or else at
       // the midpoint (the nearest surface point can lie across a thin part).
@@ -162,23 +206,15 @@ void repair_folding_base_faces(TriangleMesh& base, const Surface& surface, int l
         if (g != kInvalidIndex) n += bad({b, m, d}) + bad({m, a, d});
         return n;
       };
-      const Vec3 mid = (base.positions[a] + base.positions[b]) / 2.0;
-      Vec3 facing = raw_normal(base.positions, t);
-      if (g != kInvalidIndex) facing += raw_normal(base.positions, base.triangles[g]);
-      base.positions.push_back(surface.closest_facing(mid, facing).point);
+      base.positions.push_back(split_point(base, surface, f, k, g));
       if (folding_after() >= before) {
-        base.positions.back() = mid;
+        base.positions.back() = (base.positions[a] + base.positions[b]) / 2.0;
         if (folding_after() >= before) {
           base.positions.pop_back();
           continue;
         }
       }
-      if (g != kInvalidIndex) {
-        replace(g, {b, m, d});
-        add({m, a, d});
-      }
-      replace(f, {a, m, c});
-      add({m, b, c});
+      edit.split(f, k, g);
       --splits_left;
       changed = true;
     }
@@ -186,49 +222,115 @@ void repair_folding_base_faces(TriangleMesh& base, const Surface& surface, int l
   }
 }
 
+// Splits the longest edge of each face of `faces` (once per face, the faces made by an earlier split skipped) at
+// the surface point nearest its midpoint, or at the midpoint where that point folds one of the new faces.
+void split_base_faces(TriangleMesh& base, const Surface& surface, int levels, const std::vector<Index>& faces) {
+  BaseEdit edit(base);
+  std::vector<std::uint8_t> touched(base.num_faces(), 0);
+  auto bad = [&](const Triangle& t) { return base_face_folds(levels, base.positions, t, surface); };
+  for (Index f : faces) {
+    if (touched[f]) continue;
+    const Triangle t = base.triangles[f];
+    const int k = longest_edge(base.positions, t);
+    const Index a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
+    const Index g = edit.across(a, b);
+    if (g != kInvalidIndex && touched[g]) continue;
+    const Index m = base.num_vertices();
+    base.positions.push_back(split_point(base, surface, f, k, g));
+    bool folds_new = bad({a, m, c}) || bad({m, b, c});
+    if (g != kInvalidIndex) {
+      const Index d = BaseEdit::third(base.triangles[g], a, b);
+      folds_new = folds_new || bad({b, m, d}) || bad({m, a, d});
+    }
+    if (folds_new) base.positions.back() = (base.positions[a] + base.positions[b]) / 2.0;
+    edit.split(f, k, g);
+    touched[f] = 1;
+    if (g != kInvalidIndex) touched[g] = 1;
+    touched.resize(base.num_faces(), 1);
+  }
+}
+
 }  // namespace
 
 namespace {
 
-// One remeshing over a base mesh of about `base_faces` faces.
-RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std::size_t base_faces,
-                         const RemeshOptions& options) {
-  auto progress = [&](double f) {
-    if (options.progress) options.progress(std::clamp(f, 0.0, 1.0));
-  };
-  RemeshResult r;
-  progress(0);
-  r.base = decimate(input, base_faces);
-  progress(0.3);
-
+// The base mesh of about `base_faces` faces, its vertices on the input, its folding faces repaired.
+TriangleMesh make_base(const TriangleMesh& input, const Surface& surface, std::size_t base_faces, int levels) {
+  TriangleMesh base = decimate(input, base_faces);
   // Base vertices onto the input, unless that folds one of their faces.
   {
-    std::vector<Vec3>& x = r.base.positions;
+    std::vector<Vec3>& x = base.positions;
     const std::vector<Vec3> before = x;
-    std::vector<Vec3> reference(r.base.num_faces());
-    for (Index f = 0; f < r.base.num_faces(); ++f) reference[f] = raw_normal(before, r.base.triangles[f]);
-    const std::vector<Vec3> facing = vertex_normals(r.base);
+    std::vector<Vec3> reference(base.num_faces());
+    for (Index f = 0; f < base.num_faces(); ++f) reference[f] = raw_normal(before, base.triangles[f]);
+    const std::vector<Vec3> facing = vertex_normals(base);
     for (Index v = 0; v < x.size(); ++v) x[v] = surface.closest_facing(x[v], facing[v]).point;
     for (int pass = 0; pass < 4; ++pass) {
       bool changed = false;
-      for (Index f = 0; f < r.base.num_faces(); ++f)
-        if (folds(x, r.base.triangles[f], reference[f], 0.0))
-          for (Index v : r.base.triangles[f])
+      for (Index f = 0; f < base.num_faces(); ++f)
+        if (folds(x, base.triangles[f], reference[f], 0.0))
+          for (Index v : base.triangles[f])
             if (x[v] != before[v]) x[v] = before[v], changed = true;
       if (!changed) break;
     }
   }
-  repair_folding_base_faces(r.base, surface, options.levels);
+  repair_folding_base_faces(base, surface, levels);
+  return base;
+}
 
+// The levels over `base`, and their quality (with the flipped faces listed in `flipped`, when given).
+RemeshResult refine_base(const TriangleMesh& input, const Surface& surface, TriangleMesh base,
+                         const RemeshOptions& options, std::vector<Index>* flipped) {
+  auto progress = [&](double f) {
+    if (options.progress) options.progress(std::clamp(f, 0.0, 1.0));
+  };
+  RemeshResult r;
+  r.base = std::move(base);
   TriangleMesh current = r.base;
   for (int level = 0; level < options.levels; ++level) {
     detail::refine_level(current, surface, level, options, r);
     progress(0.3 + 0.6 * (level + 1) / options.levels);
   }
   r.mesh = std::move(current);
-  if (options.measure_quality) r.quality = remesh_quality(input, r.mesh);
+  if (options.measure_quality) r.quality = detail::remesh_quality(input, r.mesh, flipped);
   progress(1);
   return r;
+}
+
+// One remeshing over a base mesh of about `base_faces` faces.
+RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std::size_t base_faces,
+                         const RemeshOptions& options, std::vector<Index>* flipped) {
+  if (options.progress) options.progress(0);
+  TriangleMesh base = make_base(input, surface, base_faces, options.levels);
+  if (options.progress) options.progress(0.3);
+  return refine_base(input, surface, std::move(base), options, flipped);
+}
+
+// While faces are flipped, the base faces they descend from have their longest edge split and the levels are
+// made again. Each round splits the latest base again (where its own result flips faces); the result with the
+// fewest flipped faces is kept.
+void unfold(const TriangleMesh& input, const Surface& surface, const RemeshOptions& options, RemeshResult& r,
+            std::vector<Index> last) {
+  TriangleMesh base = r.base;
+  std::size_t best = last.size();
+  for (int round = 0; round < options.unfold_rounds && !last.empty(); ++round) {
+    if (options.restarted)
+      options.restarted(fmt::format("{} faces are flipped: again with the base faces they descend from split (round {})",
+                                    last.size(), round + 1));
+    std::vector<Index> parents;  // canonical numbering: face f descends from base face f >> 2 levels
+    for (Index f : last) parents.push_back(f >> (2 * options.levels));
+    parents.erase(std::unique(parents.begin(), parents.end()), parents.end());
+    split_base_faces(base, surface, options.levels, parents);
+    std::vector<Index> next_flipped;
+    RemeshResult next = refine_base(input, surface, base, options, &next_flipped);
+    last = std::move(next_flipped);
+    if (last.size() < best) {
+      best = last.size();
+      next.attempts = r.attempts;
+      next.unfolded = round + 1;
+      r = std::move(next);
+    }
+  }
 }
 
 }  // namespace
@@ -237,10 +339,16 @@ RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
   if (options.levels < 1 || options.levels > 8)
     throw InvalidArgument(fmt::format("remeshing levels must be 1 to 8, not {}", options.levels));
   if (options.max_attempts < 1) throw InvalidArgument("remeshing needs at least one attempt");
+  if (options.unfold_rounds < 0) throw InvalidArgument(fmt::format("unfolding rounds must be 0 or more, not {}", options.unfold_rounds));
   if (input.num_faces() == 0) throw MeshError("no faces to remesh");
   if (options.check_manifold) require_manifold(input, "the mesh to remesh");
   const Surface surface(input, true, true);
-  if (options.base_faces > 0) return remesh_once(input, surface, options.base_faces, options);
+  std::vector<Index> flipped;
+  if (options.base_faces > 0) {
+    RemeshResult r = remesh_once(input, surface, options.base_faces, options, &flipped);
+    unfold(input, surface, options, r, std::move(flipped));
+    return r;
+  }
   // Automatic base: a base too coarse for thin parts (an elephant's tusks, a dragon's claws) leaves them out, or
   // spans them with faces far from the surface. A finer base fixes both, but each doubling doubles the output, so
   // it stops as soon as the target is met.
@@ -249,21 +357,34 @@ RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
   std::size_t base_faces = std::max<std::size_t>(64, input.num_faces() / 16);
   const std::size_t largest = std::max<std::size_t>(base_faces, input.num_faces() / 4);
   const std::size_t largest_output = std::size_t{1} << 23;
-  RemeshResult best = remesh_once(input, surface, base_faces, options);
+  RemeshResult best = remesh_once(input, surface, base_faces, options, &flipped);
   for (int attempt = 2; attempt <= options.max_attempts && options.measure_quality; ++attempt) {
     if (best.quality.max_percent <= options.max_hausdorff_percent || 2 * base_faces > largest ||
         (2 * base_faces << (2 * options.levels)) > largest_output)
       break;
     base_faces *= 2;
-    RemeshResult next = remesh_once(input, surface, base_faces, options);
+    if (options.restarted)
+      options.restarted(fmt::format("the Hausdorff distance is above the target: again with a base twice as fine "
+                                    "(attempt {})", attempt));
+    std::vector<Index> next_flipped;
+    RemeshResult next = remesh_once(input, surface, base_faces, options, &next_flipped);
     next.attempts = attempt;
-    if (next.quality.max_percent < best.quality.max_percent) best = std::move(next);
-    else best.attempts = attempt;
+    if (next.quality.max_percent < best.quality.max_percent) {
+      best = std::move(next);
+      flipped = std::move(next_flipped);
+    } else {
+      best.attempts = attempt;
+    }
   }
+  unfold(input, surface, options, best, std::move(flipped));
   return best;
 }
 
 RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& output) {
+  return detail::remesh_quality(input, output, nullptr);
+}
+
+RemeshQuality detail::remesh_quality(const TriangleMesh& input, const TriangleMesh& output, std::vector<Index>* flipped_faces) {
   RemeshQuality q;
   const auto [lo, hi] = bounding_box(input);
   q.diagonal = (hi - lo).norm();
@@ -328,6 +449,13 @@ RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& outp
   });
   q.degenerate_faces = degenerate[0] + degenerate[1];
   q.flipped_faces = flipped[0] + flipped[1];
+  if (flipped_faces) {
+    flipped_faces->clear();
+    for (Index f = 0; f < output.num_faces(); ++f) {
+      const Vec3 n = raw_normal(output.positions, output.triangles[f]);
+      if (n.norm() / 2 > 1e-12 * mean_area && n.dot(nearest_input_normal[f]) < 0) flipped_faces->push_back(f);
+    }
+  }
   return q;
 }
 

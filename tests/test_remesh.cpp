@@ -101,11 +101,17 @@ TEST(Remesh, CgalDemoMeshesKeepTopologyAndStayClose) {
     // The issue's targets, which the automatic base pursues; a given (here small) base is kept as it is.
     EXPECT_LE(r.quality.max_percent, c.base_faces == 0 ? 0.5 : 1.0);
     EXPECT_LT(r.quality.rms_percent, 0.1);
-    // The issue asks for no flipped or degenerate face. Elephant and bunny00 have none; the dragon has a few
-    // (a few in 319,488 today, docs/benchmarks.md): strips over its thinnest parts, nearer the other side.
-    if (std::string(c.name) == "ChineseDragon-10kv.off") EXPECT_LE(r.quality.flipped_faces, r.mesh.num_faces() / 20000);
-    else EXPECT_EQ(r.quality.flipped_faces, 0u);
+    // The issue asks for no flipped or degenerate face.
+    EXPECT_EQ(r.quality.flipped_faces, 0u);
     EXPECT_EQ(r.quality.degenerate_faces, 0u);
+    if (std::string(c.name) == "ChineseDragon-10kv.off") {
+      // Without the unfolding round a few faces flip (strips over its thinnest parts, docs/benchmarks.md); the
+      // round splits the base faces they descend from, and keeps the result only because fewer faces flip.
+      const RemeshResult plain = remesh(input, {.levels = c.levels, .unfold_rounds = 0});
+      EXPECT_GT(plain.quality.flipped_faces, 0u);
+      EXPECT_GT(r.base.num_faces(), plain.base.num_faces());
+      EXPECT_EQ(r.attempts, plain.attempts);
+    }
     if (c.base_faces == 0) {
       EXPECT_GT(r.attempts, 1) << "the first base (faces / 16) is too coarse for this mesh";
       EXPECT_GT(r.base.num_faces(), input.num_faces() / 16);
@@ -119,12 +125,18 @@ TEST(Remesh, AutomaticBaseGrowsOnlyUntilTheTargetIsMet) {
   const TriangleMesh input = read_mesh(demo_mesh("elephant.off")).mesh;
   const RemeshResult once = remesh(input, {.levels = 2, .max_attempts = 1});
   EXPECT_EQ(once.attempts, 1);
-  const RemeshResult grown = remesh(input, {.levels = 2});
+  std::vector<std::string> restarts;
+  const RemeshResult grown =
+      remesh(input, {.levels = 2, .restarted = [&](const std::string& why) { restarts.push_back(why); }});
   EXPECT_GT(grown.attempts, 1);
+  // Each new attempt is announced, with why (unfolding rounds too, after them).
+  ASSERT_GE(restarts.size(), static_cast<std::size_t>(grown.attempts - 1));
+  for (int a = 0; a + 1 < grown.attempts; ++a) EXPECT_NE(restarts[a].find("Hausdorff"), std::string::npos) << restarts[a];
   EXPECT_LT(grown.quality.max_percent, once.quality.max_percent);
   // A target the first attempt meets stops there.
   const RemeshResult easy = remesh(input, {.levels = 2, .max_hausdorff_percent = 1.5 * once.quality.max_percent});
   EXPECT_EQ(easy.attempts, 1);
   EXPECT_EQ(easy.base.num_faces(), once.base.num_faces());
   EXPECT_THROW(remesh(input, {.max_attempts = 0}), InvalidArgument);
+  EXPECT_THROW(remesh(input, {.unfold_rounds = -1}), InvalidArgument);
 }

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace rugosa {
@@ -27,8 +28,14 @@ struct RemeshOptions {
   /// Check that the input is a manifold mesh (require_manifold()). false skips it, for a mesh the caller has
   /// checked (the CLI checks it itself, for a message that names the file).
   bool check_manifold = true;
+  /// Rounds of unfolding (with measure_quality): while faces are flipped, the base faces they descend from have
+  /// their longest edge split and the levels are made again; the result with the fewest flipped faces is kept
+  /// (RemeshResult::unfolded). Each round costs about one remeshing, and only when faces are flipped. 0: none.
+  int unfold_rounds = 1;
   /// Called with the fraction done of the current attempt, from 0 to 1 (for a progress bar); may be empty.
   std::function<void(double)> progress;
+  /// Called when the remeshing starts again (a new attempt or an unfolding round), with why; may be empty.
+  std::function<void(const std::string&)> restarted;
 };
 
 /// How far a remeshed surface is from the input, by sampling both (vertices, face centroids and edge midpoints).
@@ -54,6 +61,7 @@ struct RemeshResult {
   std::size_t kept_prediction = 0;  ///< at the subdivision prediction, off the surface
   std::size_t midpoint = 0;         ///< at the midpoint of its edge, where even the prediction folded a face
   int attempts = 1;                 ///< remeshings made (more than 1 when the base had to grow)
+  int unfolded = 0;                 ///< the unfolding round whose result this is (0: none was kept)
 };
 
 /// Remeshes a manifold triangle mesh into a semi-regular one: a base mesh by topology-preserving quadric edge
