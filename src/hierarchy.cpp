@@ -616,13 +616,13 @@ std::vector<Vec3> level_ordered_positions(const SubdivisionHierarchy& h, const T
   return p;
 }
 
-MeshTopology level_topology(const SubdivisionHierarchy& h, int j) {
+MeshTopology level_topology(const SubdivisionHierarchy& h, int j, bool vertex_rings) {
   if (j < 0 || j > h.depth())
     throw InvalidArgument(fmt::format("level {} does not exist (the mesh has levels 0 to {})", j, h.depth()));
   const HierarchyLevel& L = h.levels[j];
   if (L.face_edges.size() != L.triangles.size() || L.edges.size() != L.num_edges)
     return build_topology(L.triangles, L.num_vertices);
-  return build_topology(L.triangles, L.num_vertices, L.edges, L.face_edges);
+  return build_topology(L.triangles, L.num_vertices, L.edges, L.face_edges, vertex_rings);
 }
 
 TriangleMesh level_mesh(const SubdivisionHierarchy& h, const TriangleMesh& mesh, int j) {

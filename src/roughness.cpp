@@ -136,15 +136,20 @@ std::vector<Measure> all_measures() {
 bool is_wavelet_measure(Measure m) { return static_cast<int>(m) <= static_cast<int>(Measure::AngleFull); }
 
 WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshTopology& topo,
-                                          std::span<const Vec3> coefficients, double length_scale, double stretch) {
+                                          std::span<const Vec3> coefficients, double length_scale, double stretch,
+                                          std::span<const Measure> only) {
   if (coefficients.size() != topo.num_edges())
     throw InvalidArgument(fmt::format("{} coefficients for {} edges", coefficients.size(), topo.num_edges()));
   if (!(length_scale > 0)) throw InvalidArgument("the length scale must be positive");
   const std::size_t n = coefficients.size();
   WaveletEdgeMeasures m;
+  const std::array<std::vector<double>*, 4> outputs{&m.norm, &m.log_norm, &m.angle_half, &m.angle_full};
+  std::array<bool, 4> wanted{};  // in Measure order: norm, log_norm, angle_half, angle_full
+  for (int i = 0; i < 4; ++i)
+    wanted[i] = only.empty() || std::find(only.begin(), only.end(), static_cast<Measure>(i)) != only.end();
   detail::run_two_parts(n >= kMinParallel, [&](int part) {  // the outputs are zeroed on both threads
-    for (std::vector<double>* v : part == 0 ? std::array{&m.norm, &m.log_norm} : std::array{&m.angle_half, &m.angle_full})
-      v->resize(n);
+    for (int i = 2 * part; i < 2 * part + 2; ++i)
+      if (wanted[i]) outputs[i]->resize(n);
   });
   if (n == 0) return m;
   // Unit face normals (each face serves three edges), flat, and a zero one after them that stands for the
@@ -167,7 +172,10 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
     // way: they lie far apart), the coefficient's components along and across the edge normal, the measures.
     constexpr std::size_t kBlock = 512;
     std::array<Index, 2 * kBlock> faces;
+    std::array<std::array<double, kBlock>, 4> unwanted;  // where the measures that are not asked for go
     for (std::size_t begin = first; begin < last; begin += kBlock) {
+      std::array<double*, 4> out;
+      for (int i = 0; i < 4; ++i) out[i] = wanted[i] ? outputs[i]->data() + begin : unwanted[i].data();
       const std::size_t count = std::min(begin + kBlock, last) - begin;
       for (std::size_t i = 0; i < count; ++i) {
         const auto [f0, f1] = topo.edge_faces[begin + i];
@@ -177,11 +185,9 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
         __builtin_prefetch(&face_normals[3 * std::size_t{faces[2 * i + 1]}]);
       }
       // The edge normal is the sum of the two unit face normals; its length does not change the angle.
-      edge_components(count, coefficients[begin].data(), faces.data(), face_normals.data(), m.norm.data() + begin,
-                      m.angle_half.data() + begin, m.angle_full.data() + begin);
-      finish_edge_measures(count, 1.0 / length_scale, stretch / length_scale, 1e-12 * length_scale,
-                           m.norm.data() + begin, m.log_norm.data() + begin, m.angle_half.data() + begin,
-                           m.angle_full.data() + begin);
+      edge_components(count, coefficients[begin].data(), faces.data(), face_normals.data(), out[0], out[2], out[3]);
+      finish_edge_measures(count, 1.0 / length_scale, stretch / length_scale, 1e-12 * length_scale, out[0], out[1],
+                           out[2], out[3]);
     }
   });
   return m;
@@ -258,17 +264,19 @@ LevelRoughness level_roughness(const SubdivisionHierarchy& h, const TriangleMesh
   out.measures = measures;
   out.mesh.triangles = h.levels[j].triangles;
   out.mesh.positions = d.approximations[j];
-  out.topology = level_topology(h, j);
-  const MeshTopology& topo = out.topology;
-
-  const double length_scale = options.length_scale > 0 ? options.length_scale : mean_half_edge_length(input);
   bool need_wavelet = false, need_curvature = false;
   for (Measure m : measures) {
     need_wavelet |= is_wavelet_measure(m);
     need_curvature |= m == Measure::KMin || m == Measure::KMax || m == Measure::CurvatureDeviation;
   }
+  const bool only_wavelet = std::all_of(measures.begin(), measures.end(), is_wavelet_measure);
+  out.topology = level_topology(h, j, options.vertex_rings || !only_wavelet);
+  const MeshTopology& topo = out.topology;
+
+  const double length_scale = options.length_scale > 0 ? options.length_scale : mean_half_edge_length(input);
   WaveletEdgeMeasures w;
-  if (need_wavelet) w = wavelet_edge_measures(out.mesh, topo, d.coefficients[j], length_scale, options.stretch);
+  if (need_wavelet)
+    w = wavelet_edge_measures(out.mesh, topo, d.coefficients[j], length_scale, options.stretch, measures);
   CurvatureTensors k;
   if (need_curvature) k = curvature_tensors(out.mesh, topo, options.curvature);
   // Edge values first, so that edge_to_vertex_means() makes the wavelet measures' vertex means together.

@@ -71,6 +71,7 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
   s.seconds_analysis = seconds_since(t0);
   RoughnessOptions ropt = options.roughness;
   ropt.keep_edge_values = false;  // only the vertex values make features
+  ropt.vertex_rings = false;      // growing and merging need edges and the faces across them
   if (ropt.length_scale <= 0) ropt.length_scale = mean_half_edge_length(mesh);
 
   std::vector<Measure> measures = options.features;

@@ -8,6 +8,8 @@
 //   C. Roudet, F. Dupont & A. Baskurt, SPIE VCIP 2007, sections 3.3.2-3.3.3 (roughness instead of curvature);
 //   D. Arthur & S. Vassilvitskii, "k-means++: the advantages of careful seeding", SODA 2007.
 
+#include "parallel.hpp"
+
 #include <rugosa/errors.hpp>
 #include <rugosa/segmentation.hpp>
 
@@ -71,6 +73,48 @@ int lloyd(const Features& f, std::vector<int>& label, std::vector<std::vector<do
   return it;
 }
 
+// The rows of f in lexicographic order (equal rows in any order). Linear time, about: a counting sort on the first
+// feature, cut into about n / 4 equal intervals (an order-preserving key), then a comparison sort within each
+// interval. A first feature that is not finite everywhere gets the comparison sort alone.
+std::vector<Index> rows_in_order(const Features& f) {
+  const Index n = f.size();
+  auto less = [&](Index a, Index b) {
+    const auto ra = f.row(a), rb = f.row(b);
+    return std::lexicographical_compare(ra.begin(), ra.end(), rb.begin(), rb.end());
+  };
+  std::vector<Index> order(n);
+  double lo = INFINITY, hi = -INFINITY;
+  bool finite = true;
+  for (Index i = 0; i < n; ++i) {
+    const double x = f.row(i)[0];
+    finite = finite && std::isfinite(x);
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  }
+  const std::size_t buckets = std::size_t{n} / 4 + 1;
+  const double scale = static_cast<double>(buckets) / (hi - lo);
+  if (!finite || !(hi > lo) || !std::isfinite(scale) || n < 64) {
+    std::iota(order.begin(), order.end(), Index{0});
+    std::sort(order.begin(), order.end(), less);
+    return order;
+  }
+  // (x - lo) * scale does not decrease with x (both roundings are monotone), so neither does the bucket.
+  auto bucket = [&](Index i) {
+    return std::min<std::size_t>(buckets - 1, static_cast<std::size_t>((f.row(i)[0] - lo) * scale));
+  };
+  detail::counting_sort(n, buckets, n >= (Index{1} << 16), bucket, [&](std::size_t i, Index slot) {
+    order[slot] = static_cast<Index>(i);
+  });
+  for (std::size_t first = 0; first < n;) {
+    const std::size_t b = bucket(order[first]);
+    std::size_t last = first + 1;
+    while (last < n && bucket(order[last]) == b) ++last;
+    if (last - first > 1) std::sort(order.begin() + first, order.begin() + last, less);
+    first = last;
+  }
+  return order;
+}
+
 Vec3 edge_vector(const TriangleMesh& m, const MeshTopology& t, Index e) {
   return m.positions[t.edges[e][1]] - m.positions[t.edges[e][0]];
 }
@@ -82,17 +126,7 @@ Clustering kmeans(const Features& f, const KMeansOptions& options) {
   if (options.clusters < 1) throw InvalidArgument("the number of clusters must be at least 1");
   if (n == 0 || f.dimension == 0) throw InvalidArgument("k-means needs at least one vertex and one feature");
   // k-means++ seeding over the points sorted by value, so that the vertex numbering does not matter.
-  // The first feature travels with the index, so that most comparisons read one contiguous array.
-  std::vector<std::pair<double, Index>> keyed(n);
-  for (Index i = 0; i < n; ++i) keyed[i] = {f.row(i)[0], i};
-  std::sort(keyed.begin(), keyed.end(), [&](const auto& a, const auto& b) {
-    if (a.first != b.first) return a.first < b.first;
-    const auto ra = f.row(a.second), rb = f.row(b.second);
-    return std::lexicographical_compare(ra.begin() + 1, ra.end(), rb.begin() + 1, rb.end());
-  });
-  std::vector<Index> order(n);
-  for (Index i = 0; i < n; ++i) order[i] = keyed[i].second;
-  keyed = std::vector<std::pair<double, Index>>();  // frees it (`= {}` would keep the memory)
+  const std::vector<Index> order = rows_in_order(f);
   std::uint64_t rng = options.seed;
   std::vector<std::vector<double>> centroids;
   std::vector<double> d2(n, INFINITY);

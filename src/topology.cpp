@@ -34,14 +34,16 @@ void sort_bucket(HalfEdgeKey* first, HalfEdgeKey* last) {
 }
 
 // Compressed adjacency lists from (owner, item) pairs given by `for_each(emit)`.
+// `items` null: the offsets alone.
 template <typename ForEach>
-void build_csr(Index num_owners, ForEach for_each, std::vector<Index>& offsets, std::vector<Index>& items) {
+void build_csr(Index num_owners, ForEach for_each, std::vector<Index>& offsets, std::vector<Index>* items) {
   offsets.assign(std::size_t{num_owners} + 1, 0);
   for_each([&](Index owner, Index) { ++offsets[owner + 1]; });
   std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
-  items.resize(offsets.back());
+  if (!items) return;
+  items->resize(offsets.back());
   std::vector<Index> cursor(offsets.begin(), offsets.end() - 1);
-  for_each([&](Index owner, Index item) { items[cursor[owner]++] = item; });
+  for_each([&](Index owner, Index item) { (*items)[cursor[owner]++] = item; });
 }
 
 // Numbers the edges of `triangles` in the order of their smaller endpoint, then the larger one, calling
@@ -99,8 +101,8 @@ EdgeNumbering number_edges(std::span<const Triangle> triangles, Index nv) {
 }
 
 namespace {
-// The vertex rings of `topo`, whose edges are numbered.
-void build_rings(MeshTopology& topo, std::span<const Triangle> triangles, Index nv) {
+// The vertex rings of `topo`, whose edges are numbered; without `lists`, the edge offsets alone.
+void build_rings(MeshTopology& topo, std::span<const Triangle> triangles, Index nv, bool lists = true) {
   const Index nf = static_cast<Index>(triangles.size());
   build_csr(
       nv,
@@ -110,14 +112,15 @@ void build_rings(MeshTopology& topo, std::span<const Triangle> triangles, Index 
           if (topo.edges[e][1] != topo.edges[e][0]) emit(topo.edges[e][1], e);
         }
       },
-      topo.vertex_edge_offsets, topo.vertex_edges);
+      topo.vertex_edge_offsets, lists ? &topo.vertex_edges : nullptr);
+  if (!lists) return;
   build_csr(
       nv,
       [&](auto emit) {
         for (Index f = 0; f < nf; ++f)
           for (int k = 0; k < 3; ++k) emit(triangles[f][k], f);
       },
-      topo.vertex_face_offsets, topo.vertex_faces);
+      topo.vertex_face_offsets, &topo.vertex_faces);
 }
 
 // Records face f on edge e, after the faces already there.
@@ -155,7 +158,7 @@ MeshTopology build_topology(std::span<const Triangle> triangles, Index nv) {
 }
 
 MeshTopology build_topology(std::span<const Triangle> triangles, Index nv, std::span<const std::array<Index, 2>> edges,
-                            std::span<const std::array<Index, 3>> face_edges) {
+                            std::span<const std::array<Index, 3>> face_edges, bool vertex_rings) {
   // The cheap checks of the numbering's shape (that it is the numbering of these triangles is the caller's word).
   if (face_edges.size() != triangles.size())
     throw InvalidArgument(fmt::format("{} face-edge rows for {} triangles", face_edges.size(), triangles.size()));
@@ -177,7 +180,7 @@ MeshTopology build_topology(std::span<const Triangle> triangles, Index nv, std::
       add_edge_face(topo, face_edges[f][k], f);
     }
   std::sort(topo.extra_edge_faces.begin(), topo.extra_edge_faces.end());  // in edge order, as build_topology()'s
-  build_rings(topo, triangles, nv);
+  build_rings(topo, triangles, nv, vertex_rings);
   return topo;
 }
 
@@ -198,7 +201,7 @@ std::vector<std::vector<Index>> boundary_loops(const TriangleMesh& mesh, const M
             }
         }
       },
-      offsets, targets);
+      offsets, &targets);
   std::vector<bool> used(targets.size(), false);
   std::vector<std::vector<Index>> loops;
   for (Index start = 0; start < mesh.num_vertices(); ++start) {

@@ -336,3 +336,31 @@ TEST(Roughness, EdgeValuesCanBeLeftOutWithoutChangingTheVertexValues) {
     for (const std::vector<double>& edge : b.edge) EXPECT_TRUE(edge.empty());
   }
 }
+
+TEST(Roughness, OnlyTheAskedMeasuresAndNoVertexRingsGiveTheSameValues) {
+  const Example ex = make_example(ExampleShape::Sphere, {.levels = 3});
+  const SubdivisionHierarchy h = recover_hierarchy(ex.mesh);
+  const WaveletDecomposition d = analyze(h, ex.mesh, {});
+  const int j = h.depth() - 1;
+  const TriangleMesh level{d.approximations[j], h.levels[j].triangles};
+  const MeshTopology topo = level_topology(h, j);
+  const double l = mean_half_edge_length(ex.mesh);
+  const WaveletEdgeMeasures all = wavelet_edge_measures(level, topo, d.coefficients[j], l);
+  const std::vector<Measure> two = {Measure::AngleFull, Measure::LogNorm, Measure::KMin};  // kmin is ignored
+  const WaveletEdgeMeasures some = wavelet_edge_measures(level, topo, d.coefficients[j], l, 5.0, two);
+  EXPECT_TRUE(some.norm.empty());
+  EXPECT_TRUE(some.angle_half.empty());
+  EXPECT_EQ(some.log_norm, all.log_norm);
+  EXPECT_EQ(some.angle_full, all.angle_full);
+  // Without vertex rings: the same values, and the rings come back when a curvature measure needs them.
+  RoughnessOptions lean;
+  lean.vertex_rings = false;
+  const std::vector<Measure> wavelet = {Measure::LogNorm, Measure::AngleHalf};
+  const LevelRoughness a = level_roughness(h, ex.mesh, d, j, wavelet);
+  const LevelRoughness b = level_roughness(h, ex.mesh, d, j, wavelet, lean);
+  EXPECT_TRUE(a.topology.has_vertex_rings());
+  EXPECT_FALSE(b.topology.has_vertex_rings());
+  EXPECT_EQ(a.vertex, b.vertex);
+  EXPECT_EQ(a.normalized, b.normalized);
+  EXPECT_TRUE(level_roughness(h, ex.mesh, d, j, {Measure::LogNorm, Measure::KMax}, lean).topology.has_vertex_rings());
+}

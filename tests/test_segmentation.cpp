@@ -80,6 +80,29 @@ TEST(KMeans, TwoBlobsAndRegularisation) {
   EXPECT_EQ(kmeans(f, {.clusters = 2, .seed = 9}).label, kmeans(f, {.clusters = 2, .seed = 9}).label);
 }
 
+TEST(KMeans, SeedingDoesNotDependOnTheRowOrder) {
+  // Enough rows for the bucketed sort of the seeding, with ties on the first feature (and whole rows), a value
+  // far from the others (most buckets empty), and four clusters.
+  std::vector<std::vector<double>> rows;
+  std::uint64_t state = 7;
+  for (int i = 0; i < 3000; ++i) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    const double x = static_cast<double>((state >> 33) % 40) / 40.0, y = static_cast<double>((state >> 20) % 997) / 997.0;
+    rows.push_back({i % 7 == 0 ? 0.25 : x, y});
+  }
+  rows.push_back({50.0, 0.5});
+  std::vector<std::vector<double>> reversed(rows.rbegin(), rows.rend());
+  for (int seed : {1, 2, 3}) {
+    const Clustering a = kmeans(features_of(rows), {.clusters = 4, .seed = static_cast<std::uint64_t>(seed), .min_fraction = 0});
+    const Clustering b = kmeans(features_of(reversed), {.clusters = 4, .seed = static_cast<std::uint64_t>(seed), .min_fraction = 0});
+    ASSERT_EQ(a.count, b.count);
+    for (int c = 0; c < a.count; ++c)  // sums over the rows in another order: equal up to rounding
+      for (int k = 0; k < 2; ++k) EXPECT_NEAR(a.centroid[c][k], b.centroid[c][k], 1e-12);
+    ASSERT_EQ(a.label.size(), b.label.size());
+    for (std::size_t v = 0; v < a.label.size(); ++v) EXPECT_EQ(a.label[v], b.label[a.label.size() - 1 - v]);
+  }
+}
+
 TEST(RegionGrowing, EveryFaceLabelledAndRegionsConnected) {
   TriangleMesh m = test::tetrahedron();
   for (int i = 0; i < 3; ++i) m = subdivide_midpoint(m);

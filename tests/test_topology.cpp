@@ -140,3 +140,25 @@ TEST(Topology, FromAKnownNumberingIsBuildTopology) {
   bad_edge.back()[1] = 9;
   EXPECT_THROW(build_topology(fan, 9, bad_edge, n.face_edges), InvalidArgument);
 }
+
+TEST(Topology, WithoutVertexRingsTheRestIsTheSame) {
+  const TriangleMesh m = shuffled(make_example(ExampleShape::Patch, {.levels = 2}).mesh, 3);
+  const EdgeNumbering n = number_edges(m.triangles, m.num_vertices());
+  const MeshTopology full = build_topology(m.triangles, m.num_vertices(), n.edges, n.face_edges);
+  const MeshTopology lean = build_topology(m.triangles, m.num_vertices(), n.edges, n.face_edges, false);
+  EXPECT_TRUE(full.has_vertex_rings());
+  EXPECT_FALSE(lean.has_vertex_rings());
+  EXPECT_EQ(lean.edges, full.edges);
+  EXPECT_EQ(lean.face_edges, full.face_edges);
+  EXPECT_EQ(lean.edge_faces, full.edge_faces);
+  EXPECT_EQ(lean.edge_face_count, full.edge_face_count);
+  EXPECT_EQ(lean.vertex_edge_offsets, full.vertex_edge_offsets);  // valences and the vertex count
+  EXPECT_EQ(lean.num_vertices(), m.num_vertices());
+  EXPECT_TRUE(lean.vertex_edges.empty());
+  EXPECT_TRUE(lean.vertex_faces.empty());
+  EXPECT_TRUE(lean.vertex_face_offsets.empty());
+  // An isolated vertex and no faces at all.
+  EXPECT_FALSE(build_topology(std::vector<Triangle>{}, 2, {}, {}, false).has_vertex_rings());
+  EXPECT_EQ(build_topology(std::vector<Triangle>{}, 2, {}, {}, false).num_vertices(), 2u);
+  EXPECT_TRUE(build_topology(std::vector<Triangle>{}, 2, {}, {}).has_vertex_rings());
+}

@@ -72,8 +72,9 @@ SubdivisionHierarchy recover_hierarchy(const TriangleMesh& mesh, const Hierarchy
 
 /// The adjacency of level j, build_topology(levels[j].triangles, levels[j].num_vertices), made from the edge
 /// numbering the hierarchy keeps for levels 0..J-1 (no sort); level J, or a level without that numbering, is built
-/// from scratch. \throw InvalidArgument unless 0 <= j <= depth().
-MeshTopology level_topology(const SubdivisionHierarchy& hierarchy, int j);
+/// from scratch. `vertex_rings` false: without the vertex rings (see build_topology()), where the numbering is kept.
+/// \throw InvalidArgument unless 0 <= j <= depth().
+MeshTopology level_topology(const SubdivisionHierarchy& hierarchy, int j, bool vertex_rings = true);
 
 /// Positions in level order: entry i is the input position of vertex_order[i]. M^j uses the first V_j.
 std::vector<Vec3> level_ordered_positions(const SubdivisionHierarchy& hierarchy, const TriangleMesh& mesh);

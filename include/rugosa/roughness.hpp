@@ -47,10 +47,12 @@ struct WaveletEdgeMeasures {
 /// (edge e of build_topology(level)), `length_scale` the l above, `stretch` the s above. A coefficient shorter
 /// than 1e-12 l has no direction: both its angles are 0. log_norm and the angles are within a few ulp of what
 /// libm's log1p and atan2 give (rugosa computes them itself, vectorised; the same bits on every x86-64).
+/// `only`: the measures to make (the others are left empty; measures that are not wavelet measures are ignored);
+/// empty: all four.
 /// \throw InvalidArgument for a coefficient count that is not the edge count, or l <= 0.
 WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshTopology& topology,
                                           std::span<const Vec3> coefficients, double length_scale,
-                                          double stretch = 5.0);
+                                          double stretch = 5.0, std::span<const Measure> only = {});
 
 /// Mean over each vertex's edges of a per-edge value (0 for a vertex without edges).
 /// \throw InvalidArgument when `edge_values` does not have one value per edge.
@@ -120,6 +122,9 @@ struct RoughnessOptions {
   /// false: LevelRoughness::edge is left empty, its values freed as soon as the vertex means are made (8 bytes per
   /// edge and wavelet measure less at the peak).
   bool keep_edge_values = true;
+  /// false: LevelRoughness::topology comes without its vertex rings (MeshTopology::has_vertex_rings()) when only
+  /// wavelet measures are asked for, which do not need them (8 bytes a face and 8 an edge less).
+  bool vertex_rings = true;
   CurvatureOptions curvature;
   DeviationOptions deviation;
   SmoothingOptions smoothing;

@@ -25,6 +25,11 @@ struct MeshTopology {
   std::vector<Index> vertex_face_offsets;  ///< #V+1 offsets into vertex_faces
   std::vector<Index> vertex_faces;         ///< faces around each vertex (unordered), CSR layout
 
+  /// false for an adjacency built without its vertex rings (build_topology(..., false)): vertex_edges,
+  /// vertex_face_offsets and vertex_faces are empty, so edges_of() and faces_of() must not be called;
+  /// vertex_edge_offsets is there, for num_vertices() and valence().
+  bool has_vertex_rings() const noexcept { return vertex_face_offsets.size() == vertex_edge_offsets.size(); }
+
   Index num_edges() const noexcept { return static_cast<Index>(edges.size()); }
   Index num_vertices() const noexcept { return static_cast<Index>(vertex_edge_offsets.size()) - 1; }
   /// Edges incident to vertex v.
@@ -55,9 +60,12 @@ MeshTopology build_topology(std::span<const Triangle> triangles, Index num_verti
 /// The same from an edge numbering that is already known, as a SubdivisionHierarchy keeps one for its levels
 /// (see level_topology()): no sort, about a third of the time on a large mesh. \pre `edges` and `face_edges` are
 /// what number_edges(triangles, num_vertices) gives; the result is then build_topology(triangles, num_vertices).
+/// `vertex_rings` false leaves the rings out (MeshTopology::has_vertex_rings()): 8 bytes a face and 8 an edge less,
+/// for callers that need only edges and faces across them.
 /// \throw InvalidArgument when the sizes disagree, an edge id is past `edges` or an endpoint past the vertices.
 MeshTopology build_topology(std::span<const Triangle> triangles, Index num_vertices,
-                            std::span<const std::array<Index, 2>> edges, std::span<const std::array<Index, 3>> face_edges);
+                            std::span<const std::array<Index, 2>> edges, std::span<const std::array<Index, 3>> face_edges,
+                            bool vertex_rings = true);
 
 /// The edge numbering of build_topology() alone, for when only edges are needed (about a third of its cost).
 struct EdgeNumbering {
