@@ -246,6 +246,42 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
         for (Index g : region) refresh(g);
       }
     }
+    // Last, for strips that still fold over a thin part: each such face, with four rings of vertices around it
+    // (boundary vertices stay), is smoothed off the surface, every vertex to its neighbours' centroid at once, up
+    // to 30 times; the iteration where the fewest of the faces around them fold is kept (none if no iteration
+    // folds fewer). Measured in docs/benchmarks.md.
+    constexpr int kSmoothRings = 4, kSmoothIterations = 30;
+    std::vector<Index> patch;
+    std::vector<Vec3> best, next;
+    for (Index f = 0; f < fine.size(); ++f) {
+      if (!face_folds(f)) continue;
+      const Triangle t = fine[f];
+      patch.assign(t.begin(), t.end());
+      for (int ring = 0; ring < kSmoothRings; ++ring) {
+        faces_around_all(patch, region);
+        for (Index g : region) patch.insert(patch.end(), fine[g].begin(), fine[g].end());
+        std::sort(patch.begin(), patch.end());
+        patch.erase(std::unique(patch.begin(), patch.end()), patch.end());
+      }
+      patch.erase(std::remove_if(patch.begin(), patch.end(), on_boundary), patch.end());
+      faces_around_all(patch, region);
+      auto folding = [&] { return std::count_if(region.begin(), region.end(), [&](Index g) { return face_folds(g); }); };
+      auto best_count = folding();
+      best.clear();
+      for (Index v : patch) best.push_back(x[v]);
+      for (int it = 0; it < kSmoothIterations && best_count > 0; ++it) {
+        next.clear();
+        for (Index v : patch) next.push_back(neighbour_centroid(v));
+        for (std::size_t i = 0; i < patch.size(); ++i) x[patch[i]] = next[i];
+        for (Index g : region) refresh(g);
+        if (const auto c = folding(); c < best_count) {
+          best_count = c;
+          best = next;
+        }
+      }
+      for (std::size_t i = 0; i < patch.size(); ++i) x[patch[i]] = best[i];
+      for (Index g : region) refresh(g);
+    }
   }
   for (const Placement p : placement) {
     switch (p) {
