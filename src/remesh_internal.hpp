@@ -79,11 +79,11 @@ inline bool folds(const std::vector<Vec3>& x, const Triangle& t, const Vec3& ref
 // where its descendants lie if all their new vertices fall back to midpoints.
 void descendant_centroids(const Vec3& a, const Vec3& b, const Vec3& c, int depth, std::vector<Vec3>& out);
 
-// One round of 1-to-4 splitting of `current` (level `level` of options.levels), its new vertices placed on the
-// surface where no face folds; adds the placements to r's counts.
 // remesh_quality(), with the flipped faces listed in `flipped_faces` when given (in order).
 RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& output, std::vector<Index>* flipped_faces);
 
+// One round of 1-to-4 splitting of `current` (level `level` of options.levels), its new vertices placed on the
+// surface where no face folds; adds the placements to r's counts.
 void refine_level(TriangleMesh& current, const Surface& surface, int level, const RemeshOptions& options,
                   RemeshResult& r);
 
