@@ -48,7 +48,11 @@ nlohmann::ordered_json remesh_report(const TriangleMesh& input, const RemeshResu
   const RemeshQuality& q = r.quality;
   return {{"levels", levels},
           {"recovered_levels", recovered_levels},
-          {"base", {{"vertices", r.base.num_vertices()}, {"faces", r.base.num_faces()}, {"attempts", r.attempts}, {"unfolded", r.unfolded}}},
+          {"base",
+           {{"vertices", r.base.num_vertices()},
+            {"faces", r.base.num_faces()},
+            {"attempts", r.attempts},
+            {"unfolded", r.unfolded}}},
           {"output", {{"vertices", r.mesh.num_vertices()}, {"faces", r.mesh.num_faces()}}},
           {"hausdorff_percent_of_diagonal",
            {{"max", q.max_percent},

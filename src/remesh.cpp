@@ -315,8 +315,9 @@ void unfold(const TriangleMesh& input, const Surface& surface, const RemeshOptio
   std::size_t best = last.size();
   for (int round = 0; round < options.unfold_rounds && !last.empty(); ++round) {
     if (options.restarted)
-      options.restarted(fmt::format("{} faces are flipped: again with the base faces they descend from split (round {})",
-                                    last.size(), round + 1));
+      options.restarted(fmt::format(
+          "{} faces are flipped: again with the base faces they descend from split (round {})", last.size(),
+          round + 1));
     std::vector<Index> parents;  // canonical numbering: face f descends from base face f >> 2 levels
     for (Index f : last) parents.push_back(f >> (2 * options.levels));
     parents.erase(std::unique(parents.begin(), parents.end()), parents.end());
@@ -339,7 +340,8 @@ RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
   if (options.levels < 1 || options.levels > 8)
     throw InvalidArgument(fmt::format("remeshing levels must be 1 to 8, not {}", options.levels));
   if (options.max_attempts < 1) throw InvalidArgument("remeshing needs at least one attempt");
-  if (options.unfold_rounds < 0) throw InvalidArgument(fmt::format("unfolding rounds must be 0 or more, not {}", options.unfold_rounds));
+  if (options.unfold_rounds < 0)
+    throw InvalidArgument(fmt::format("unfolding rounds must be 0 or more, not {}", options.unfold_rounds));
   if (input.num_faces() == 0) throw MeshError("no faces to remesh");
   if (options.check_manifold) require_manifold(input, "the mesh to remesh");
   const Surface surface(input, true, true);
@@ -384,7 +386,8 @@ RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& outp
   return detail::remesh_quality(input, output, nullptr);
 }
 
-RemeshQuality detail::remesh_quality(const TriangleMesh& input, const TriangleMesh& output, std::vector<Index>* flipped_faces) {
+RemeshQuality detail::remesh_quality(const TriangleMesh& input, const TriangleMesh& output,
+                                     std::vector<Index>* flipped_faces) {
   RemeshQuality q;
   const auto [lo, hi] = bounding_box(input);
   q.diagonal = (hi - lo).norm();
@@ -434,27 +437,22 @@ RemeshQuality detail::remesh_quality(const TriangleMesh& input, const TriangleMe
   double mean_area = 0;
   for (Index f = 0; f < output.num_faces(); ++f) mean_area += face_area(output, f);
   mean_area /= std::max<Index>(1, output.num_faces());
-  std::array<std::size_t, 2> degenerate{0, 0}, flipped{0, 0};
+  enum : std::uint8_t { kGood, kDegenerate, kFlipped };
+  std::vector<std::uint8_t> kind(output.num_faces());
   detail::for_two_halves(output.num_faces(), kMinParallel, [&](std::size_t first, std::size_t last) {
-    const int part = first == 0 ? 0 : 1;
     for (std::size_t f = first; f < last; ++f) {
-      const Triangle& t = output.triangles[f];
-      const Vec3 n = raw_normal(output.positions, t);
-      if (n.norm() / 2 <= 1e-12 * mean_area) {
-        ++degenerate[part];
-        continue;
-      }
-      if (n.dot(nearest_input_normal[f]) < 0) ++flipped[part];  // at the centroid's nearest point
+      const Vec3 n = raw_normal(output.positions, output.triangles[f]);
+      if (n.norm() / 2 <= 1e-12 * mean_area) kind[f] = kDegenerate;
+      else if (n.dot(nearest_input_normal[f]) < 0) kind[f] = kFlipped;  // at the centroid's nearest point
+      else kind[f] = kGood;
     }
   });
-  q.degenerate_faces = degenerate[0] + degenerate[1];
-  q.flipped_faces = flipped[0] + flipped[1];
+  q.degenerate_faces = static_cast<std::size_t>(std::count(kind.begin(), kind.end(), kDegenerate));
+  q.flipped_faces = static_cast<std::size_t>(std::count(kind.begin(), kind.end(), kFlipped));
   if (flipped_faces) {
     flipped_faces->clear();
-    for (Index f = 0; f < output.num_faces(); ++f) {
-      const Vec3 n = raw_normal(output.positions, output.triangles[f]);
-      if (n.norm() / 2 > 1e-12 * mean_area && n.dot(nearest_input_normal[f]) < 0) flipped_faces->push_back(f);
-    }
+    for (Index f = 0; f < output.num_faces(); ++f)
+      if (kind[f] == kFlipped) flipped_faces->push_back(f);
   }
   return q;
 }

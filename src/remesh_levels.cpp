@@ -265,7 +265,9 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
       }
       patch.erase(std::remove_if(patch.begin(), patch.end(), on_boundary), patch.end());
       faces_around_all(patch, region);
-      auto folding = [&] { return std::count_if(region.begin(), region.end(), [&](Index g) { return face_folds(g); }); };
+      auto folding = [&] {
+        return std::count_if(region.begin(), region.end(), [&](Index g) { return face_folds(g); });
+      };
       auto best_count = folding();
       best.clear();
       for (Index v : patch) best.push_back(x[v]);

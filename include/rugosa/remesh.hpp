@@ -70,7 +70,8 @@ struct RemeshResult {
 /// normal. Where a face folds (faces away from the input face nearest its centroid, or has no area), its new
 /// vertices step back: closest point, relaxed point, prediction, edge midpoint. Genus, components and boundary
 /// loops are kept. With the automatic base size, a base too coarse for the input's thin parts is doubled until the
-/// Hausdorff distance meets RemeshOptions::max_hausdorff_percent (the best attempt is returned).
+/// Hausdorff distance meets RemeshOptions::max_hausdorff_percent (the best attempt is returned); then, while faces
+/// are flipped, RemeshOptions::unfold_rounds refine the base where they are.
 /// \throw MeshError for a non-manifold or empty mesh; InvalidArgument for bad options.
 RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options = {});
 
