@@ -43,10 +43,11 @@ void add_remesh_command(CLI::App& app) {
   cmd->add_flag("--json", s->json, "Print the quality report as one JSON object");
   cmd->callback([s] {
     const MeshFile file = read_mesh(s->input);
-    const RemeshResult r = remesh_with_progress(file.mesh, s->input, {.levels = s->levels,
-                                                                              .base_faces = s->base_faces,
-                                                                              .max_hausdorff_percent = s->max_hausdorff,
-                                                                              .unfold_rounds = s->unfold_rounds});
+    const RemeshResult r = remesh_with_progress(file.mesh, s->input,
+                                                {.levels = s->levels,
+                                                 .base_faces = s->base_faces,
+                                                 .max_hausdorff_percent = s->max_hausdorff,
+                                                 .unfold_rounds = s->unfold_rounds});
     write_mesh(s->output, r.mesh);
     const nlohmann::ordered_json report = remesh_report(file.mesh, r, s->levels);
     if (s->json)

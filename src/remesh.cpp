@@ -103,7 +103,7 @@ class BaseEdit {
       if (v != a && v != b) return v;
     return u[0];
   }
-  // Flips edge k of face f with its other face g, into (a, d, c) and (d, b, c).
+  // Replaces faces f and g, which share an edge, by f_new and g_new (the other diagonal of their quadrilateral).
   void flip(Index f, Index g, const Triangle& f_new, const Triangle& g_new) {
     erase(f);  // both before inserting: the two faces swap the directed edges a -> d and b -> c
     erase(g);
@@ -112,17 +112,35 @@ class BaseEdit {
     insert(f);
     insert(g);
   }
-  // Splits edge k of face f = (a, b, c) and its other face g = (b, a, d), if any, at new vertex m (the last one).
-  void split(Index f, int k, Index g) {
-    const Triangle t = base_.triangles[f];
-    const Index a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3], m = base_.num_vertices() - 1;
+  // The faces that split() makes of edge k of face f = (a, b, c) and of its other face g = (b, a, d), if any, at
+  // new vertex m: (a, m, c), (m, b, c), then (b, m, d), (m, a, d); two or four of them.
+  struct Split {
+    std::array<Triangle, 4> faces;
+    int count = 2;
+  };
+  Split split_faces(Index f, int k, Index g, Index m) const {
+    const Triangle& t = base_.triangles[f];
+    const Index a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
+    Split s;
+    s.faces[0] = {a, m, c};
+    s.faces[1] = {m, b, c};
     if (g != kInvalidIndex) {
       const Index d = third(base_.triangles[g], a, b);
-      replace(g, {b, m, d});
-      add({m, a, d});
+      s.faces[2] = {b, m, d};
+      s.faces[3] = {m, a, d};
+      s.count = 4;
     }
-    replace(f, {a, m, c});
-    add({m, b, c});
+    return s;
+  }
+  // Splits edge k of face f and its other face g, if any, at new vertex m (the last one), as split_faces() says.
+  void split(Index f, int k, Index g) {
+    const Split s = split_faces(f, k, g, base_.num_vertices() - 1);
+    if (g != kInvalidIndex) {
+      replace(g, s.faces[2]);
+      add(s.faces[3]);
+    }
+    replace(f, s.faces[0]);
+    add(s.faces[1]);
   }
 
  private:
@@ -194,17 +212,14 @@ void repair_folding_base_faces(TriangleMesh& base, const Surface& surface, int l
       // Split the longest edge (a, b) of f = (a, b, c) and of its other face g = (b, a, d), if any.
       const Triangle t = base.triangles[f];
       const int k = longest_edge(base.positions, t);
-      const Index a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
+      const Index a = t[k], b = t[(k + 1) % 3];
       const Index g = edit.across(a, b);
-      const Index d = g != kInvalidIndex ? BaseEdit::third(base.triangles[g], a, b) : kInvalidIndex;
-      const Index m = base.num_vertices();
+      const BaseEdit::Split after = edit.split_faces(f, k, g, base.num_vertices());
       // Kept only if fewer of the faces fold than before: at the surface point nearest the midpoint, or else at
       // the midpoint (the nearest surface point can lie across a thin part).
       const int before = 1 + (g != kInvalidIndex && bad(base.triangles[g]));
       auto folding_after = [&] {
-        int n = bad({a, m, c}) + bad({m, b, c});
-        if (g != kInvalidIndex) n += bad({b, m, d}) + bad({m, a, d});
-        return n;
+        return static_cast<int>(std::count_if(after.faces.begin(), after.faces.begin() + after.count, bad));
       };
       base.positions.push_back(split_point(base, surface, f, k, g));
       if (folding_after() >= before) {
@@ -232,17 +247,13 @@ void split_base_faces(TriangleMesh& base, const Surface& surface, int levels, co
     if (touched[f]) continue;
     const Triangle t = base.triangles[f];
     const int k = longest_edge(base.positions, t);
-    const Index a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
+    const Index a = t[k], b = t[(k + 1) % 3];
     const Index g = edit.across(a, b);
     if (g != kInvalidIndex && touched[g]) continue;
-    const Index m = base.num_vertices();
+    const BaseEdit::Split after = edit.split_faces(f, k, g, base.num_vertices());
     base.positions.push_back(split_point(base, surface, f, k, g));
-    bool folds_new = bad({a, m, c}) || bad({m, b, c});
-    if (g != kInvalidIndex) {
-      const Index d = BaseEdit::third(base.triangles[g], a, b);
-      folds_new = folds_new || bad({b, m, d}) || bad({m, a, d});
-    }
-    if (folds_new) base.positions.back() = (base.positions[a] + base.positions[b]) / 2.0;
+    if (std::any_of(after.faces.begin(), after.faces.begin() + after.count, bad))
+      base.positions.back() = (base.positions[a] + base.positions[b]) / 2.0;
     edit.split(f, k, g);
     touched[f] = 1;
     if (g != kInvalidIndex) touched[g] = 1;
