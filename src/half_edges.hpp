@@ -1,9 +1,9 @@
 #pragma once
 // Pairing the half-edges of an indexed triangle mesh, for the passes that need twins but not the full
 // MeshTopology (hierarchy recovery, the manifold check): half-edges are bucketed on their smaller endpoint (a
-// counting sort, each half of the faces by its own thread), and each bucket (about 3 entries) is sorted by
-// insertion, each half of the vertex range by its own thread. Memory while pairing: 8 bytes per half-edge and 20
-// per vertex, nothing kept.
+// counting sort, each half of the faces by its own thread), and in each bucket (about 6 entries) every half-edge
+// finds its partner by comparing with all the others (a large bucket is sorted instead), each half of the vertex
+// range by its own thread. Memory while pairing: 8 bytes per half-edge and 20 per vertex, nothing kept.
 
 #include "parallel.hpp"
 
@@ -44,8 +44,8 @@ inline bool any_crowded(const CrowdedEdges& c) { return c[0][0] != kInvalidIndex
 /// Half-edge h = 3 f + k runs from tris[f][k] to tris[f][(k + 1) % 3]. Calls pair(h, t) and pair(t, h) for the two
 /// half-edges of every edge that has exactly two, with kSameWay or-ed into the second argument when they run the
 /// same way (their faces disagree on orientation); calls nothing for boundary edges. Counts the corners at every
-/// vertex into corners_at (size nv). Returns the first edge {lo, hi} with more than two half-edges of each half of
-/// the vertex range, or {kInvalidIndex, kInvalidIndex}. `pair` runs on two threads for large meshes: it must only
+/// vertex into corners_at (size nv). Returns, for each half of the vertex range, an edge {lo, hi} with more than two
+/// half-edges, or {kInvalidIndex, kInvalidIndex}. `pair` runs on two threads for large meshes: it must only
 /// write the slots of its first argument. \pre every index < nv, tris.size() <= kMaxPairedFaces.
 template <typename Pair>
 CrowdedEdges pair_half_edges(std::span<const Triangle> tris, Index nv, std::span<Index> corners_at, Pair pair) {
@@ -100,10 +100,33 @@ CrowdedEdges pair_half_edges(std::span<const Triangle> tris, Index nv, std::span
   });
   std::array<std::vector<Count>, 2>().swap(counts);
   const Index split = parallel ? nv / 2 : nv;
+  constexpr std::ptrdiff_t kSmallBucket = 12;
   run_two_parts(parallel, [&](int part) {
     for (Index v = part == 0 ? 0 : split, end = part == 0 ? split : nv; v < end; ++v) {
       Keyed* first = keys.get() + offsets[v];
       Keyed* last = keys.get() + offsets[v + 1];
+      const std::ptrdiff_t n = last - first;
+      if (n <= kSmallBucket) {
+        // Each half-edge looks for its partner among all of the bucket's: a fixed pattern of comparisons, where
+        // sorting about six random keys would mispredict a branch at every other step.
+        for (std::ptrdiff_t i = 0; i < n; ++i) {
+          const Index hi = first[i].hi;
+          std::ptrdiff_t partner = i;
+          int count = 0;
+          for (std::ptrdiff_t j = 0; j < n; ++j) {
+            const bool same = first[j].hi == hi;
+            count += same;
+            partner = same && j != i ? j : partner;
+          }
+          if (count == 2) {
+            const Index a = first[i].half, b = first[partner].half;
+            pair(a & ~kSameWay, (b & ~kSameWay) | ((a ^ b) & kSameWay ? 0 : kSameWay));
+          } else if (count > 2 && crowded[part][0] == kInvalidIndex) {
+            crowded[part] = {v, hi};
+          }
+        }
+        continue;
+      }
       for (Keyed* i = first + 1; i < last; ++i)
         for (Keyed* j = i; j > first && j->hi < (j - 1)->hi; --j) std::swap(*j, *(j - 1));
       for (Keyed* run = first; run != last;) {
@@ -128,10 +151,11 @@ CrowdedEdges pair_half_edges(std::span<const Triangle> tris, Index nv, std::span
 /// duplicate face), and the corners at every vertex form one fan (rotating from one corner reaches all
 /// corners_at[v] of them). from(h) is the vertex half-edge h starts at. With the twins of a mesh that has no
 /// crowded edge and no degenerate face, this is validate()'s manifold test with consistent orientation. Runs on
-/// two threads for large meshes unless `one_thread`.
-template <typename Twin, typename From>
+/// two threads for large meshes unless `one_thread`. ahead(h) is called a while before twin() or from() read
+/// half-edge h's face: a prefetch of what they read there overlaps the walks' cache misses.
+template <typename Twin, typename From, typename Ahead>
 bool single_oriented_fans(Index n_half, Index nv, std::span<const Index> corners_at, Twin twin, From from,
-                          bool one_thread = false) {
+                          Ahead ahead, bool one_thread = false) {
   constexpr Index kNoTwin = kInvalidIndex;
   const auto opposite = [&](Index h) { return from(prev_half(h)); };  // the face's vertex off half-edge h
   // One corner per vertex starts its walk (any one: the two threads may race to write it).
@@ -141,62 +165,72 @@ bool single_oriented_fans(Index n_half, Index nv, std::span<const Index> corners
       std::atomic_ref<Index>(first_corner[from(h)]).store(h, std::memory_order_relaxed);
   });
   // Every interior edge at a vertex is crossed by the vertex's walk, which checks the twins' orientation and
-  // third vertices on the way. The walks start in face order, so that consecutive walks visit nearby faces, and
-  // kWalks of them advance in turn: on a shuffled mesh every step is a cache miss, and the steps of different
-  // walks do not wait for one another.
+  // third vertices on the way. The walks start in vertex order (neighbouring vertices of a file, or of a local
+  // order, have nearby faces), and kWalks of them advance in turn, a step in two rounds: one reads the twin and
+  // asks for the face across it, the next crosses into that face. On a shuffled mesh every face is a cache miss,
+  // and this way the misses of all walks are under way together.
   constexpr int kWalks = 16;
   struct Walk {
-    Index start = kInvalidIndex, at = 0, seen = 0;
+    Index start = kInvalidIndex, at = 0, seen = 0, corners = 0;
+    Index next = kNoTwin;  // the twin to cross in the next round, or kNoTwin: read it from `at`'s face first
     bool forwards = true;
   };
   std::atomic<bool> ok{true};
-  for_two_halves(n_half, one_thread ? n_half + 1 : Index{1} << 18, [&](std::size_t first, std::size_t last) {
+  for_two_halves(nv, one_thread ? std::size_t{nv} + 1 : Index{1} << 16, [&](std::size_t first, std::size_t last) {
     std::array<Walk, kWalks> walks;
-    Index h0 = static_cast<Index>(first);
+    Index v0 = static_cast<Index>(first);
     int active = 0;
     auto finish = [&](Walk& w, bool good) {
-      if (!good || w.seen != corners_at[from(w.start)]) ok.store(false, std::memory_order_relaxed);
+      if (!good || w.seen != w.corners) ok.store(false, std::memory_order_relaxed);
       w.start = kInvalidIndex;
       --active;
     };
     // Crosses from half-edge x to its twin t: false when they run the same way or their faces are duplicates.
     auto crossable = [&](Index x, Index t) { return (t & kSameWay) == 0 && opposite(x) != opposite(t); };
+    // Crosses w.next; false when the walk ended.
+    auto cross = [&](Walk& w) {
+      const Index t = std::exchange(w.next, kNoTwin);
+      if (w.forwards) {  // across the half-edge coming into the vertex
+        if (!crossable(prev_half(w.at), t)) return finish(w, false), false;
+        if (t == w.start) return finish(w, true), false;
+        w.at = t;
+      } else {
+        if (!crossable(w.at, t)) return finish(w, false), false;
+        w.at = next_half(t);
+      }
+      if (++w.seen > w.corners) return finish(w, false), false;
+      return true;
+    };
+    // Reads the twin that w crosses next, from `at`'s face.
+    auto look = [&](Walk& w) {
+      if (w.forwards) {
+        w.next = twin(prev_half(w.at));
+        if (w.next == kNoTwin) {  // open fan: go back from the start to the boundary's other side
+          w.forwards = false;
+          w.at = w.start;
+        }
+      }
+      if (!w.forwards) {
+        w.next = twin(w.at);
+        if (w.next == kNoTwin) return finish(w, true);
+      }
+      ahead(w.next & ~kSameWay);
+    };
     while (ok.load(std::memory_order_relaxed)) {
       for (Walk& w : walks) {
-        if (w.start == kInvalidIndex) {  // take the next vertex whose first corner comes up
-          while (h0 < last && first_corner[from(h0)] != h0) ++h0;
-          if (h0 == last) continue;
-          w = {h0, h0, 1, true};
-          ++h0;
+        if (w.start == kInvalidIndex) {  // take the next vertex in a face
+          while (v0 < last && first_corner[v0] == kInvalidIndex) ++v0;
+          if (v0 == last) continue;
+          w = {first_corner[v0], first_corner[v0], 1, corners_at[v0], kNoTwin, true};
+          ahead(w.start);
+          ++v0;
           ++active;
           continue;
         }
-        if (w.forwards) {  // across the half-edge coming into the vertex
-          const Index in = prev_half(w.at), t = twin(in);
-          if (t == kNoTwin) {
-            w.forwards = false;  // open fan: go back from the start to the boundary's other side
-            w.at = w.start;
-          } else if (!crossable(in, t)) {
-            finish(w, false);
-          } else if (t == w.start) {
-            finish(w, true);
-          } else {
-            w.at = t;
-            if (++w.seen > corners_at[from(w.start)]) finish(w, false);
-          }
-        } else {
-          const Index t = twin(w.at);
-          if (t == kNoTwin) {
-            finish(w, true);
-          } else if (!crossable(w.at, t)) {
-            finish(w, false);
-          } else {
-            w.at = next_half(t);
-            if (++w.seen > corners_at[from(w.start)]) finish(w, false);
-          }
-        }
+        if (w.next != kNoTwin && !cross(w)) continue;
+        look(w);
       }
-      if (active == 0 && h0 == last) break;
+      if (active == 0 && v0 == last) break;
     }
   });
   return ok.load();

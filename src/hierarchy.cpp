@@ -32,6 +32,7 @@
 #include <rugosa/validation.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <fmt/format.h>
 #include <numeric>
@@ -61,23 +62,26 @@ using Faces = std::vector<Face, detail::UninitializedAllocator<Face>>;  // fille
 
 // Facts about the vertices that hold at every level: an even vertex keeps its number of faces and its boundary
 // status when its level is subdivided.
+// The crawl reads only `kind`, a byte per vertex: a quarter of `faces`, so more of it stays in the caches.
 struct VertexFacts {
-  std::vector<Index> faces;            // faces around each vertex
-  std::vector<std::uint8_t> boundary;  // 1 on a boundary edge
-  bool regular(Index v) const { return boundary[v] ? faces[v] == 3 : faces[v] == 6; }
-  Index valence(Index v) const { return faces[v] + boundary[v]; }
+  enum : std::uint8_t { kBoundary = 1, kRegular = 2 };
+  std::vector<Index> faces;        // faces around each vertex
+  std::vector<std::uint8_t> kind;  // kBoundary: on a boundary edge; kRegular: 6 faces inside, 3 on the boundary
+  bool boundary(Index v) const { return kind[v] & kBoundary; }
+  bool regular(Index v) const { return kind[v] & kRegular; }
+  Index valence(Index v) const { return faces[v] + boundary(v); }
 };
 
 constexpr Index kUnvisited = kInvalidIndex;
 constexpr Index kCorner = kInvalidIndex - 1;
 
-// The faces `tris` with the twins of their half-edges, and their vertex facts; empty when an edge has more than
-// two faces.
-Faces input_faces(std::span<const Triangle> tris, Index nv, VertexFacts& facts) {
+// The faces `tris` with the twins of their half-edges, their vertex facts and their number of edges; empty when an
+// edge has more than two faces.
+Faces input_faces(std::span<const Triangle> tris, Index nv, VertexFacts& facts, Index& edges) {
   const Index nf = static_cast<Index>(tris.size());
   constexpr std::size_t kMinParallel = std::size_t{1} << 16;
   facts.faces.assign(nv, 0);
-  facts.boundary.assign(nv, 0);
+  facts.kind.assign(nv, 0);
   // The twins first, on their own, and the faces after the pairing has freed its buckets: the faces then take
   // the buckets' memory instead of fresh pages (about 20 bytes a face less at the peak than faces and buckets
   // side by side), for one more sequential pass.
@@ -89,14 +93,30 @@ Faces input_faces(std::span<const Triangle> tris, Index nv, VertexFacts& facts) 
       detail::pair_half_edges(tris, nv, facts.faces, [&](Index h, Index t) { twins[h] = t; });
   if (detail::any_crowded(crowded)) return {};
   Faces faces(nf);
+  // Boundary vertices are marked on the way; both threads may mark one (with the same value).
+  auto mark_boundary = [&](Index v) {
+    std::atomic_ref<std::uint8_t>(facts.kind[v]).store(VertexFacts::kBoundary, std::memory_order_relaxed);
+  };
+  std::atomic<std::size_t> boundary_halves{0};
   detail::for_two_halves(nf, kMinParallel, [&](std::size_t first, std::size_t last) {
-    for (std::size_t f = first; f < last; ++f)
+    std::size_t boundary = 0;
+    for (std::size_t f = first; f < last; ++f) {
       faces[f] = {tris[f], {twins[3 * f], twins[3 * f + 1], twins[3 * f + 2]}, kUnvisited};
+      for (int k = 0; k < 3; ++k)
+        if (twins[3 * f + k] == kNoTwin) {
+          mark_boundary(tris[f][k]);
+          mark_boundary(tris[f][(k + 1) % 3]);
+          ++boundary;
+        }
+    }
+    boundary_halves += boundary;
   });
+  edges = static_cast<Index>((std::size_t{3} * nf + boundary_halves) / 2);
   twins.reset();
-  for (const Face& face : faces)
-    for (int k = 0; k < 3; ++k)
-      if (face.twin[k] == kNoTwin) facts.boundary[face.tri[k]] = facts.boundary[face.tri[(k + 1) % 3]] = 1;
+  detail::for_two_halves(nv, kMinParallel, [&](std::size_t first, std::size_t last) {
+    for (std::size_t v = first; v < last; ++v)
+      if (facts.faces[v] == (facts.kind[v] ? 3u : 6u)) facts.kind[v] |= VertexFacts::kRegular;
+  });
   return faces;
 }
 
@@ -151,8 +171,13 @@ constexpr std::size_t kBatch = 32;
 
 Index twin_of(const LevelView& L, Index h) { return L[h / 3].twin[h % 3]; }
 
+// Each step of the walks first asks for the faces the next step reads, for the whole batch (prefetches do not wait),
+// so that the batch's misses overlap instead of as many as the processor's window holds.
 void survey(const LevelView& L, std::span<const Index> centres, Surroundings* out) {
   std::array<std::array<Rotation, 3>, kBatch> rot;
+  for (std::size_t i = 0; i < centres.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      if (const Index t = L[centres[i]].twin[k]; t != kNoTwin) __builtin_prefetch(&L[(t & ~kFlipped) / 3]);
   for (std::size_t i = 0; i < centres.size(); ++i)
     for (int k = 0; k < 3; ++k) {
       const Index h = 3 * centres[i] + static_cast<Index>(k);
@@ -172,7 +197,12 @@ void survey(const LevelView& L, std::span<const Index> centres, Surroundings* ou
   for (std::uint8_t step = 2; step <= 3; ++step)
     for (std::size_t i = 0; i < centres.size(); ++i)
       for (int k = 0; k < 3; ++k)
-        if (out[i].left_at[k] == 0 && !cross(rot[i][k], twin_of(L, rot[i][k].half))) out[i].left_at[k] = step;
+        if (out[i].left_at[k] == 0) {
+          if (!cross(rot[i][k], twin_of(L, rot[i][k].half)))
+            out[i].left_at[k] = step;
+          else if (step == 2)
+            __builtin_prefetch(&L[rot[i][k].half / 3]);
+        }
   for (std::size_t i = 0; i < centres.size(); ++i)
     for (int k = 0; k < 3; ++k) {
       const Rotation& r = rot[i][k];
@@ -277,7 +307,7 @@ class Crawler {
     if (!classify(A, kEven) || !classify(B, kEven) || !classify(C, kEven)) return false;
     std::array<Index, 3> twins;
     for (int k = 0; k < 3; ++k) {
-      if (facts_.boundary[t[k]]) {  // three faces: corner, centre, corner; the walk leaves after the corner
+      if (facts_.boundary(t[k])) {  // three faces: corner, centre, corner; the walk leaves after the corner
         if (s.left_at[k] != 2) return false;
         twins[k] = kNoTwin;
         continue;
@@ -382,8 +412,11 @@ std::vector<CoarseStep> coarsen_all(LevelView finest, const detail::LocalOrder& 
     level = steps.back().faces;  // moving a step keeps its buffers
   }
   if (!order.empty() && !steps.empty()) {
-    for (auto& children : steps[0].children)  // the first step's children are input faces
-      for (Index& f : children) f = order.face_at[f];
+    auto& children = steps[0].children;  // the first step's children are input faces
+    detail::for_two_halves(children.size(), Index{1} << 14, [&](std::size_t first, std::size_t last) {
+      for (std::size_t r = first; r < last; ++r)
+        for (Index& f : children[r]) f = order.face_at[f];
+    });
     for (CoarseStep& step : steps)
       detail::for_two_halves(step.faces.size(), Index{1} << 14, [&](std::size_t first, std::size_t last) {
         for (std::size_t r = first; r < last; ++r)
@@ -399,7 +432,8 @@ std::vector<CoarseStep> coarsen_all(LevelView finest, const detail::LocalOrder& 
 // The depth of a mesh given by its faces alone, in vertex ids below nv.
 int depth_of(std::span<const Triangle> tris, Index nv) {
   VertexFacts facts;
-  Faces faces = input_faces(tris, nv, facts);
+  Index edges = 0;
+  Faces faces = input_faces(tris, nv, facts, edges);
   std::string reason;
   Index components = 0;
   return static_cast<int>(coarsen_all(faces, detail::LocalOrder{}, facts, nv, -1, reason, components).size());
@@ -472,33 +506,48 @@ int build_canonical(SubdivisionHierarchy& h, const TriangleMesh& mesh, std::vect
     HierarchyLevel& level = h.levels[j];
     level.num_vertices = static_cast<Index>(h.vertex_order.size());
     const CoarseStep& step = steps[J - 1 - j];
-    EdgeNumbering numbering = number_edges(level.triangles, level.num_vertices);
+    // A level made by subdivision has its edges numbered from the coarser level's, without a sort.
+    EdgeNumbering numbering =
+        j == 0 ? number_edges(level.triangles, level.num_vertices)
+               : number_subdivided_edges(h.levels[j - 1].triangles, h.levels[j - 1].num_vertices,
+                                         h.levels[j - 1].edges, h.levels[j - 1].face_edges);
     why = coarse_mesh_problem(numbering, edge_count(step.faces));
     if (!why.empty()) return j;
     level.num_edges = static_cast<Index>(numbering.edges.size());
     h.vertex_order.resize(std::size_t{level.num_vertices} + level.num_edges, kInvalidIndex);
     std::vector<Index> next(std::size_t{4} * level.triangles.size());
-    for (Index f = 0; f < level.triangles.size(); ++f) {
-      const Index r = canon_to_step[f];
-      const Triangle& canon = level.triangles[f];
-      const Triangle& rec = step.faces[r].tri;
-      for (int k = 0; k < 3; ++k) {
-        // The canonical corner k may be any corner of the recovered triangle (rotation or reflection).
-        const Index a = h.vertex_order[canon[k]], b = h.vertex_order[canon[(k + 1) % 3]];
-        int slot = -1;
-        for (int s = 0; s < 3; ++s) {
-          if (rec[s] == a) next[4 * f + k] = step.children[r][s];
-          const Index p = rec[s], q = rec[(s + 1) % 3];
-          if ((p == a && q == b) || (p == b && q == a)) slot = s;
+    // Two halves of the faces on two threads. The two faces of an edge both name its odd vertex, with the same
+    // number: relaxed atomic stores make the double write well-defined and cost nothing more than plain ones.
+    // The step's faces come in crawl order, not in this one: each is fetched a few faces ahead.
+    constexpr std::size_t kAhead = 8;
+    detail::for_two_halves(level.triangles.size(), Index{1} << 15, [&](std::size_t first, std::size_t last) {
+      for (std::size_t f = first; f < last; ++f) {
+        if (f + kAhead < last) {
+          const Index ahead = canon_to_step[f + kAhead];
+          __builtin_prefetch(&step.faces[ahead]);
+          __builtin_prefetch(&step.children[ahead]);
+          __builtin_prefetch(&step.odd[ahead]);
         }
-        assert(slot >= 0);
-        const Index odd = step.odd[r][slot];
-        const Index id = level.num_vertices + numbering.face_edges[f][k];
-        h.vertex_order[id] = odd;
-        h.vertex_rank[odd] = id;
+        const Index r = canon_to_step[f];
+        const Triangle& canon = level.triangles[f];
+        const Triangle& rec = step.faces[r].tri;
+        for (int k = 0; k < 3; ++k) {
+          // The canonical corner k may be any corner of the recovered triangle (rotation or reflection).
+          const Index a = h.vertex_order[canon[k]], b = h.vertex_order[canon[(k + 1) % 3]];
+          int slot = -1;
+          for (int s = 0; s < 3; ++s) {
+            if (rec[s] == a) next[4 * f + k] = step.children[r][s];
+            const Index p = rec[s], q = rec[(s + 1) % 3];
+            if ((p == a && q == b) || (p == b && q == a)) slot = s;
+          }
+          assert(slot >= 0);
+          const Index odd = step.odd[r][slot];
+          const Index id = level.num_vertices + numbering.face_edges[f][k];
+          std::atomic_ref<Index>(h.vertex_order[id]).store(odd, std::memory_order_relaxed);
+        }
+        next[4 * f + 3] = step.children[r][3];
       }
-      next[4 * f + 3] = step.children[r][3];
-    }
+    });
     // Each step is read once: its memory goes to the finer level's faces. (A failure at a finer level drops the
     // steps of this one and coarser.)
     steps[J - 1 - j] = CoarseStep{};
@@ -508,6 +557,12 @@ int build_canonical(SubdivisionHierarchy& h, const TriangleMesh& mesh, std::vect
     level.face_edges = std::move(numbering.face_edges);
     canon_to_step = std::move(next);
   }
+  // The ranks of the odd vertices, from their order (the base's are set).
+  const Index ranked_first = h.levels[0].num_vertices;
+  detail::for_two_halves(h.vertex_order.size() - ranked_first, Index{1} << 16, [&](std::size_t first, std::size_t last) {
+    for (std::size_t i = ranked_first + first; i < ranked_first + last; ++i)
+      h.vertex_rank[h.vertex_order[i]] = static_cast<Index>(i);
+  });
   // Vertices in no face go last, so that every input vertex has a rank.
   for (Index v = 0; v < nv; ++v)
     if (h.vertex_rank[v] == kInvalidIndex) {
@@ -561,7 +616,8 @@ SubdivisionHierarchy detail::recover_hierarchy_ordered(const TriangleMesh& mesh,
   const std::span<const Triangle> paired = order.empty() ? std::span<const Triangle>(mesh.triangles) : order.faces;
   VertexFacts facts;
   Faces faces;
-  if (clear) faces = input_faces(paired, nv, facts);
+  Index input_edges = 0;
+  if (clear) faces = input_faces(paired, nv, facts, input_edges);
   clear = clear && faces.size() == mesh.num_faces();
   SubdivisionHierarchy h;
   Index components = 0;
@@ -582,15 +638,15 @@ SubdivisionHierarchy detail::recover_hierarchy_ordered(const TriangleMesh& mesh,
       } else {
         clear = detail::single_oriented_fans(
             3 * mesh.num_faces(), nv, facts.faces, [&](Index half) { return faces[half / 3].twin[half % 3]; },
-            [&](Index half) { return faces[half / 3].tri[half % 3]; }, true);
+            [&](Index half) { return faces[half / 3].tri[half % 3]; },
+            [&](Index half) { __builtin_prefetch(&faces[half / 3]); }, true);
       }
     });
   }
   if (!clear) {
     refuse_nonmanifold(mesh);  // returns for a mesh whose only fault is orientation
-    if (faces.size() != mesh.num_faces()) faces = input_faces(paired, nv, facts);
+    if (faces.size() != mesh.num_faces()) faces = input_faces(paired, nv, facts, input_edges);
   }
-  const Index input_edges = edge_count(faces);
   if (!crawled) crawl();
   // Done with the crawl's inputs: their memory (about 40 bytes a face) serves the canonical levels, which would
   // otherwise take fresh pages.

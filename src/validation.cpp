@@ -68,7 +68,11 @@ bool clearly_manifold(const TriangleMesh& mesh) {
   if (any_crowded(pair_half_edges(mesh.triangles, nv, corners_at, [&](Index h, Index t) { twin[h] = t; })))
     return false;
   return single_oriented_fans(
-      3 * nf, nv, corners_at, [&](Index h) { return twin[h]; }, [&](Index h) { return mesh.triangles[h / 3][h % 3]; });
+      3 * nf, nv, corners_at, [&](Index h) { return twin[h]; }, [&](Index h) { return mesh.triangles[h / 3][h % 3]; },
+      [&](Index h) {
+        __builtin_prefetch(&twin[h - h % 3]);
+        __builtin_prefetch(&mesh.triangles[h / 3]);
+      });
 }
 
 }  // namespace detail

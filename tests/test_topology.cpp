@@ -113,6 +113,38 @@ TEST(Topology, NumberEdgesIsBuildTopologysNumbering) {
   EXPECT_EQ(n.edges[0], (std::array<Index, 2>{0, 1}));
 }
 
+// number_subdivided_edges against number_edges on the subdivided triangles, field by field.
+void expect_subdivided_numbering(std::span<const Triangle> tris, Index nv) {
+  const EdgeNumbering coarse = number_edges(tris, nv);
+  const auto fine = subdivide_1to4(tris, nv, coarse.face_edges, static_cast<Index>(coarse.edges.size()));
+  const EdgeNumbering want = number_edges(fine.triangles, nv + fine.num_odd);
+  const EdgeNumbering got = number_subdivided_edges(tris, nv, coarse.edges, coarse.face_edges);
+  EXPECT_EQ(got.edges, want.edges);
+  EXPECT_EQ(got.face_edges, want.face_edges);
+  EXPECT_EQ(got.max_faces_per_edge, want.max_faces_per_edge);
+}
+
+TEST(Subdivision, NumberingOfTheFineEdgesIsNumberEdges) {
+  for (ExampleShape shape : {ExampleShape::Sphere, ExampleShape::Torus, ExampleShape::Patch})
+    for (int levels : {0, 2}) {
+      const TriangleMesh m = shuffled(make_example(shape, {.levels = levels}).mesh, 3);
+      expect_subdivided_numbering(m.triangles, m.num_vertices());
+    }
+  expect_subdivided_numbering(test::triangle().triangles, 3);
+  expect_subdivided_numbering(test::square().triangles, 4);
+  expect_subdivided_numbering(test::tetrahedron().triangles, 4);
+  expect_subdivided_numbering({}, 2);
+  // Two faces on the same three vertices (their fine mesh has inner edges with four faces), three faces on one
+  // edge, and an unused vertex: the fallback to number_edges.
+  const std::vector<Triangle> pillow = {{0, 1, 2}, {0, 2, 1}};
+  expect_subdivided_numbering(pillow, 3);
+  const std::vector<Triangle> fan = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};
+  expect_subdivided_numbering(fan, 6);
+  EXPECT_EQ(number_subdivided_edges(fan, 6, number_edges(fan, 6).edges, number_edges(fan, 6).face_edges)
+                .max_faces_per_edge,
+            3u);
+}
+
 TEST(Topology, FromAKnownNumberingIsBuildTopology) {
   for (ExampleShape shape : {ExampleShape::Sphere, ExampleShape::Torus, ExampleShape::Patch}) {
     const TriangleMesh m = shuffled(make_example(shape, {.levels = 2}).mesh, 5);

@@ -28,6 +28,13 @@ SubdivisionStep subdivide_1to4(std::span<const Triangle> triangles, Index num_ve
 SubdivisionStep subdivide_1to4(std::span<const Triangle> triangles, Index num_vertices,
                                std::span<const std::array<Index, 3>> face_edges, Index num_edges);
 
+/// The edge numbering of the subdivided mesh (the triangles of subdivide_1to4(triangles, num_vertices, face_edges,
+/// #edges)), exactly what number_edges() gives on them, made from the coarse numbering in one linear pass, without
+/// number_edges()' sort. \pre `edges` and `face_edges` are number_edges(triangles, num_vertices).
+EdgeNumbering number_subdivided_edges(std::span<const Triangle> triangles, Index num_vertices,
+                                      std::span<const std::array<Index, 2>> edges,
+                                      std::span<const std::array<Index, 3>> face_edges);
+
 /// Midpoint subdivision: M^{j+1} with odd vertices at their edge midpoints.
 TriangleMesh subdivide_midpoint(const TriangleMesh& coarse);
 
