@@ -18,6 +18,7 @@ namespace {
 
 constexpr std::size_t kMinFaces = std::size_t{1} << 16;  // below this, every array fits the caches
 constexpr int kAxisBits = 10;                            // 2^30 cells at most
+constexpr Index kPerCell = 16;
 
 // The low 10 bits of x, moved to every third bit.
 std::uint32_t spread_bits(std::uint32_t x) {
@@ -64,9 +65,11 @@ LocalOrder local_order(std::span<const Triangle> tris, std::span<const Vec3> pos
     hi[part] = high;
   });
   const Vec3 low = lo[0].cwiseMin(lo[1]), extent = hi[0].cwiseMax(hi[1]) - low;
-  // As many cells as vertices, about: the order inside a cell does not matter.
+  // About kPerCell vertices per cell, in input order inside one: the cells are small enough for locality, and
+  // the counts of both sorts (per cell, then per group of kPerCell ranks) stay in the second-level cache, where one
+  // count per vertex would not (measured: the faces' sort took half the time, the recovery after it a little more).
   int bits = 1;
-  while (bits < 3 * kAxisBits && (std::size_t{1} << bits) < nv) ++bits;
+  while (bits < 3 * kAxisBits && (std::size_t{1} << bits) < nv / kPerCell) ++bits;
   const double per_axis = double(1 << kAxisBits);
   Vec3 scale;
   for (int a = 0; a < 3; ++a) scale[a] = extent[a] > 0 ? per_axis / extent[a] : 0.0;
@@ -89,11 +92,11 @@ LocalOrder local_order(std::span<const Triangle> tris, std::span<const Vec3> pos
                   order.vertex_rank[v] = slot;
                   order.vertex_at[slot] = static_cast<Index>(v);
                 });
-  // Faces by their first vertex's rank (a bucket per vertex), in input order within a bucket.
+  // Faces by their first vertex's rank (a bucket per kPerCell ranks), in input order within a bucket.
   const auto& rank = order.vertex_rank;
   order.face_at.resize(nf);
   order.faces.resize(nf);
-  counting_sort(nf, nv, true, [&](std::size_t f) { return rank[tris[f][0]]; },
+  counting_sort(nf, nv / kPerCell + 1, true, [&](std::size_t f) { return rank[tris[f][0]] / kPerCell; },
                 [&](std::size_t f, Index slot) {
                   order.face_at[slot] = static_cast<Index>(f);
                   order.faces[slot] = {rank[tris[f][0]], rank[tris[f][1]], rank[tris[f][2]]};

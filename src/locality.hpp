@@ -20,7 +20,8 @@ struct LocalOrder {
 };
 
 /// Vertices in order of their cell on a Morton (Z-order) curve through the bounding box of the finite positions
-/// (non-finite ones share the first cell), and faces in order of their first vertex's new number. Empty for small
+/// (non-finite ones share the first cell; a cell holds about 16 vertices), and faces in order of their first
+/// vertex's new number divided by 16; inside a cell, or such a group, the input's order. Empty for small
 /// meshes, which fit the caches anyway, and for faces already in a local order (most consecutive faces share a
 /// vertex, as in files written level by level or face by face). \pre every index < positions.size().
 LocalOrder local_order(std::span<const Triangle> tris, std::span<const Vec3> positions);
