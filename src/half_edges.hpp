@@ -165,8 +165,9 @@ bool single_oriented_fans(Index n_half, Index nv, std::span<const Index> corners
       std::atomic_ref<Index>(first_corner[from(h)]).store(h, std::memory_order_relaxed);
   });
   // Every interior edge at a vertex is crossed by the vertex's walk, which checks the twins' orientation and
-  // third vertices on the way. The walks start in vertex order (neighbouring vertices of a file, or of a local
-  // order, have nearby faces), and kWalks of them advance in turn, a step in two rounds: one reads the twin and
+  // third vertices on the way. The walks start in face order, so that consecutive walks visit nearby faces (in
+  // vertex order they did not on files written level by level, whose vertex numbers jump between levels: 10-18%
+  // slower), and kWalks of them advance in turn, a step in two rounds: one reads the twin and
   // asks for the face across it, the next crosses into that face. On a shuffled mesh every face is a cache miss,
   // and this way the misses of all walks are under way together.
   constexpr int kWalks = 16;
@@ -176,9 +177,9 @@ bool single_oriented_fans(Index n_half, Index nv, std::span<const Index> corners
     bool forwards = true;
   };
   std::atomic<bool> ok{true};
-  for_two_halves(nv, one_thread ? std::size_t{nv} + 1 : Index{1} << 16, [&](std::size_t first, std::size_t last) {
+  for_two_halves(n_half, one_thread ? n_half + 1 : Index{1} << 18, [&](std::size_t first, std::size_t last) {
     std::array<Walk, kWalks> walks;
-    Index v0 = static_cast<Index>(first);
+    Index h0 = static_cast<Index>(first);
     int active = 0;
     auto finish = [&](Walk& w, bool good) {
       if (!good || w.seen != w.corners) ok.store(false, std::memory_order_relaxed);
@@ -219,18 +220,17 @@ bool single_oriented_fans(Index n_half, Index nv, std::span<const Index> corners
     while (ok.load(std::memory_order_relaxed)) {
       for (Walk& w : walks) {
         if (w.start == kInvalidIndex) {  // take the next vertex in a face
-          while (v0 < last && first_corner[v0] == kInvalidIndex) ++v0;
-          if (v0 == last) continue;
-          w = {first_corner[v0], first_corner[v0], 1, corners_at[v0], kNoTwin, true};
-          ahead(w.start);
-          ++v0;
+          while (h0 < last && first_corner[from(h0)] != h0) ++h0;
+          if (h0 == last) continue;
+          w = {h0, h0, 1, corners_at[from(h0)], kNoTwin, true};
+          ++h0;
           ++active;
           continue;
         }
         if (w.next != kNoTwin && !cross(w)) continue;
         look(w);
       }
-      if (active == 0 && v0 == last) break;
+      if (active == 0 && h0 == last) break;
     }
   });
   return ok.load();
