@@ -46,11 +46,15 @@ void expect_consistent(const SubdivisionHierarchy& h, const TriangleMesh& mesh) 
   std::vector<Index> faces = h.face_order;
   std::sort(faces.begin(), faces.end());
   for (Index f = 0; f < faces.size(); ++f) ASSERT_EQ(faces[f], f);  // a permutation
+  std::vector<bool> used(mesh.num_vertices(), false);
+  for (const Triangle& t : mesh.triangles)
+    for (Index v : t) used[v] = true;
+  const auto isolated = static_cast<Index>(std::count(used.begin(), used.end(), false));  // last, in the finest level
   for (int j = 0; j < J; ++j) {
     const HierarchyLevel& c = h.levels[j];
     const HierarchyLevel& f = h.levels[j + 1];
     EXPECT_EQ(f.triangles.size(), 4 * c.triangles.size());
-    EXPECT_EQ(f.num_vertices, c.num_vertices + c.edges.size());          // V' = V + E
+    EXPECT_EQ(f.num_vertices, c.num_vertices + c.edges.size() + (j + 1 == J ? isolated : 0));  // V' = V + E
     EXPECT_EQ(f.num_edges, 2 * c.edges.size() + 3 * c.triangles.size());  // E' = 2E + 3F
     EXPECT_EQ(c.num_edges, c.edges.size());
     const MeshTopology topo = build_topology(c.triangles, c.num_vertices);
@@ -197,7 +201,12 @@ TEST(Hierarchy, TheLocalOrderOfALargeShuffledMeshChangesNothing) {
   // Faces in the file's order, vertices shuffled.
   const TriangleMesh vertices_only = vertices_shuffled(make_example(ExampleShape::Torus, {.levels = 6}).mesh, 14);
   ASSERT_FALSE(detail::local_order(vertices_only.triangles, vertices_only.positions).empty());
-  for (const TriangleMesh* m : std::initializer_list<const TriangleMesh*>{&sphere, &two, &flipped, &vertices_only})
+  // Vertices in no face, among the others: they go last, in input order.
+  TriangleMesh isolated = make_example(ExampleShape::Sphere, {.levels = 6}).mesh;
+  for (int i = 0; i < 3; ++i) isolated.positions.push_back(Vec3(i, 2.0, -1.0));
+  isolated = shuffled(isolated, 15);
+  for (const TriangleMesh* m :
+       std::initializer_list<const TriangleMesh*>{&sphere, &two, &flipped, &vertices_only, &isolated})
     for (const HierarchyOptions& options : {HierarchyOptions{}, HierarchyOptions{.max_levels = 2},
                                             HierarchyOptions{.check_manifold = false}}) {
       const SubdivisionHierarchy local = detail::recover_hierarchy_ordered(*m, options, true);
@@ -207,6 +216,7 @@ TEST(Hierarchy, TheLocalOrderOfALargeShuffledMeshChangesNothing) {
     }
   EXPECT_EQ(recover_hierarchy(sphere).depth(), 6);
   EXPECT_EQ(recover_hierarchy(two).component_levels, (std::vector<int>{6, 4}));
+  EXPECT_EQ(recover_hierarchy(isolated).depth(), 6);
   const SubdivisionHierarchy bad = recover_hierarchy(flipped);
   EXPECT_EQ(bad.depth(), 0);
   EXPECT_NE(bad.stop_reason.find("irregular"), std::string::npos) << bad.stop_reason;
