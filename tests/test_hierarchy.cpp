@@ -305,6 +305,58 @@ TEST(Hierarchy, ExtraordinaryValencesThreeToTwelveOnOpenMeshes) {
   }
 }
 
+// A sphere of 32 faces that is one 1-to-4 step over 8 triangles on 6 vertices, where vertices 0 and 1 are joined
+// by two different edges (one between faces 0 and 1, one between faces 2 and 3): a valid simplicial mesh whose
+// coarser level, as an indexed mesh, has an edge with four faces.
+TriangleMesh over_doubled_edge() {
+  const std::vector<Triangle> base = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}, {1, 0, 5},
+                                      {0, 2, 5}, {0, 4, 3}, {1, 3, 4}, {1, 5, 2}};
+  TriangleMesh m;
+  for (int v = 0; v < 6; ++v) m.positions.push_back(Vec3(std::cos(v), std::sin(v), 0.3 * v));
+  std::map<std::pair<Index, Index>, Index> odd;  // (lo, hi, and for edge {0, 1} which one) -> odd vertex
+  auto odd_of = [&](Index f, Index a, Index b) {
+    const auto key = std::pair{std::min(a, b), std::max(a, b) + (a + b == 1 && f >= 2 ? 100 : 0)};
+    auto [it, added] = odd.try_emplace(key, m.num_vertices());
+    if (added) m.positions.push_back(0.5 * (m.positions[a] + m.positions[b]));
+    return it->second;
+  };
+  for (Index f = 0; f < base.size(); ++f) {
+    const Triangle& t = base[f];
+    const Index m0 = odd_of(f, t[0], t[1]), m1 = odd_of(f, t[1], t[2]), m2 = odd_of(f, t[2], t[0]);
+    for (const Triangle& c : {Triangle{t[0], m0, m2}, Triangle{m0, t[1], m1}, Triangle{m2, m1, t[2]}, Triangle{m0, m1, m2}})
+      m.triangles.push_back(c);
+  }
+  return m;
+}
+
+TEST(Hierarchy, ACoarseLevelThatIsNotAMeshEndsTheHierarchyAboveIt) {
+  const TriangleMesh one = over_doubled_edge();
+  ASSERT_EQ(one.num_vertices(), 18u);  // 6 + 12 edges
+  ASSERT_TRUE(validate(one).manifold());
+  const std::string why = "the base mesh is not subdivided: the coarser mesh would have an edge with more than two faces";
+  const SubdivisionHierarchy h = recover_hierarchy(one);
+  EXPECT_EQ(h.depth(), 0);
+  EXPECT_EQ(h.stop_reason, "the coarser mesh would have an edge with more than two faces");
+  expect_consistent(h, one);
+  // Two levels over it, and a large shuffled copy (crawled in the local order): the hierarchy stops at the
+  // 32-face mesh all the same.
+  TriangleMesh two = subdivide_midpoint(subdivide_midpoint(one));
+  const SubdivisionHierarchy h2 = recover_hierarchy(two);
+  EXPECT_EQ(h2.depth(), 2);
+  EXPECT_EQ(h2.stop_reason, why);
+  EXPECT_EQ(h2.levels[0].triangles.size(), 32u);
+  expect_consistent(h2, two);
+  TriangleMesh large = one;
+  for (int k = 0; k < 6; ++k) large = subdivide_midpoint(large);  // 131,072 faces
+  large = shuffled(large, 16);
+  ASSERT_FALSE(detail::local_order(large.triangles, large.positions).empty());
+  const SubdivisionHierarchy local = recover_hierarchy(large);
+  EXPECT_EQ(local.depth(), 6);
+  EXPECT_EQ(local.stop_reason, why);
+  expect_consistent(local, large);
+  expect_identical(local, detail::recover_hierarchy_ordered(large, {}, false));
+}
+
 TEST(Hierarchy, NotSemiRegularGivesZeroLevelsAndAReason) {
   const SubdivisionHierarchy tetra = recover_hierarchy(test::tetrahedron());
   EXPECT_EQ(tetra.depth(), 0);
