@@ -1,7 +1,9 @@
 // Remeshing (issue 7): remeshing a ~100k-face mesh to 4 levels must take less time than CGAL's
 // isotropic_remeshing producing about the same number of faces (ratio CGAL / rugosa >= 1, same run), and the
 // Hausdorff distances of rugosa's quality report are cross-checked with CGAL's approximate_Hausdorff_distance.
-// Inputs: CGAL's demo meshes (scripts/fetch-cgal-data.sh), the two nearest to 100k faces.
+// Inputs: CGAL's demo meshes (scripts/fetch-cgal-data.sh), the two nearest to 100k faces for the times, and the
+// issue's four (elephant, armadillo, bunny00, ChineseDragon-10kv) for the quality targets at 4 levels: Hausdorff
+// max <= 0.5% and RMS <= 0.1% of the diagonal, no flipped and no degenerate face (`targets_met` = 1).
 
 #include "bench_support.hpp"
 
@@ -16,6 +18,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <string>
 
 namespace {
 
@@ -31,12 +34,15 @@ std::filesystem::path data_path(const char* name) {
   return std::filesystem::path(env ? env : RUGOSA_CGAL_DATA) / "meshes" / name;
 }
 
-const TriangleMesh& input(int i) {
-  static std::map<int, TriangleMesh> meshes;
-  auto& m = meshes[i];
-  if (m.triangles.empty()) m = read_mesh(data_path(kMeshes[i])).mesh;
+const char* const kQualityMeshes[] = {"elephant.off", "armadillo.off", "bunny00.off", "ChineseDragon-10kv.off"};
+
+const TriangleMesh& input(const char* name) {
+  static std::map<std::string, TriangleMesh> meshes;
+  auto& m = meshes[name];
+  if (m.triangles.empty()) m = read_mesh(data_path(name)).mesh;
   return m;
 }
+const TriangleMesh& input(int i) { return input(kMeshes[i]); }
 
 Surface to_surface(const TriangleMesh& m) {
   Surface s;
@@ -55,13 +61,9 @@ double area(const TriangleMesh& m) {
 
 std::map<int, std::size_t> rugosa_faces;  // output faces of rugosa's remeshing, the target of CGAL's
 
-void rugosa_remesh(benchmark::State& state) {
-  const int i = static_cast<int>(state.range(0));
-  const TriangleMesh& in = input(i);
-  RemeshResult r;
-  for (auto _ : state) r = remesh(in);  // the defaults a user gets: 4 levels, base of input faces / 16
-  rugosa_faces[i] = r.mesh.num_faces();
-  // CGAL's sampled one-sided Hausdorff distances, 4 samples per face of the sampled mesh (plus its vertices).
+// rugosa's quality report of `r` as counters, next to CGAL's sampled one-sided Hausdorff distances (4 samples per
+// face of the sampled mesh, plus its vertices).
+void quality_counters(benchmark::State& state, const TriangleMesh& in, const RemeshResult& r) {
   const Surface a = to_surface(in), b = to_surface(r.mesh);
   const auto [lo, hi] = bounding_box(in);
   const double d = (hi - lo).norm();
@@ -77,7 +79,31 @@ void rugosa_remesh(benchmark::State& state) {
   state.counters["cgal_in_to_out_pct"] = 100 * in_to_out / d;
   state.counters["cgal_out_to_in_pct"] = 100 * out_to_in / d;
   state.counters["rugosa_rms_pct"] = r.quality.rms_percent;
+  state.counters["flipped"] = static_cast<double>(r.quality.flipped_faces);
+  state.counters["degenerate"] = static_cast<double>(r.quality.degenerate_faces);
+}
+
+void rugosa_remesh(benchmark::State& state) {
+  const int i = static_cast<int>(state.range(0));
+  const TriangleMesh& in = input(i);
+  RemeshResult r;
+  for (auto _ : state) r = remesh(in);  // the defaults a user gets: 4 levels, base of input faces / 16
+  rugosa_faces[i] = r.mesh.num_faces();
+  quality_counters(state, in, r);
   state.counters["faces_per_s"] = benchmark::Counter(static_cast<double>(r.mesh.num_faces()), benchmark::Counter::kIsRate);
+}
+
+// The issue's quality targets at 4 levels on its four meshes, with the defaults.
+void quality_at_4_levels(benchmark::State& state) {
+  const char* name = kQualityMeshes[state.range(0)];
+  const TriangleMesh& in = input(name);
+  RemeshResult r;
+  for (auto _ : state) r = remesh(in);
+  quality_counters(state, in, r);
+  state.counters["unfolding_round"] = r.unfolded;
+  state.counters["targets_met"] = r.quality.max_percent <= 0.5 && r.quality.rms_percent <= 0.1 &&
+                                  r.quality.flipped_faces == 0 && r.quality.degenerate_faces == 0;
+  state.SetLabel(name);
 }
 
 // The remeshing alone, without the quality report that rugosa_remesh includes (CGAL's remeshing makes none).
@@ -117,6 +143,7 @@ void cgal_isotropic_remeshing(benchmark::State& state) {
 BENCHMARK(rugosa_remesh)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(rugosa_remesh_without_report)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(cgal_isotropic_remeshing)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(quality_at_4_levels)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

@@ -19,7 +19,7 @@ void add_remesh_command(CLI::App& app) {
     int levels = 4;
     std::size_t base_faces = 0;
     double max_hausdorff = 0.5;
-    int unfold_rounds = 1;
+    int unfold_rounds = RemeshOptions{}.unfold_rounds;
     bool json = false;
   };
   auto s = std::make_shared<Settings>();
@@ -36,9 +36,10 @@ void add_remesh_command(CLI::App& app) {
       ->default_val(0.5)
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--unfold-rounds", s->unfold_rounds,
-                  "While faces are flipped: rounds of splitting the base faces they descend from and remeshing again "
-                  "(each about as long as one remeshing; kept only where fewer faces flip)")
-      ->default_val(1)
+                  "While faces are flipped: rounds of keeping the input around the base faces they descend from and "
+                  "remeshing again (each about as long as one remeshing; the result with the fewest flipped faces is "
+                  "kept)")
+      ->default_val(RemeshOptions{}.unfold_rounds)
       ->check(CLI::Range(0, 16));
   cmd->add_flag("--json", s->json, "Print the quality report as one JSON object");
   cmd->callback([s] {

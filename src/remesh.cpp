@@ -11,11 +11,13 @@
 #include <rugosa/errors.hpp>
 #include <rugosa/remesh.hpp>
 #include <rugosa/roughness.hpp>
+#include <rugosa/topology.hpp>
 #include <rugosa/validation.hpp>
 
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Bounded_normal_change_filter.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Constrained_placement.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_stop_predicate.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/GarlandHeckbert_plane_policies.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
@@ -24,6 +26,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <unordered_map>
+#include <set>
 
 namespace rugosa {
 namespace {
@@ -40,8 +43,11 @@ using Point = K::Point_3;
 Point to_point(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 Vec3 to_vec(const Point& p) { return {p.x(), p.y(), p.z()}; }
 
-// Topology-preserving quadric edge collapse down to about `faces` faces.
-TriangleMesh decimate(const TriangleMesh& input, std::size_t faces) {
+// Topology-preserving quadric edge collapse down to about `faces` faces. Edges between two input vertices marked
+// in `keep` (if not empty) are not collapsed and their ends stay where they are; `kept` (when given) gets one flag
+// per output vertex: it is a marked input vertex.
+TriangleMesh decimate(const TriangleMesh& input, std::size_t faces, const std::vector<std::uint8_t>& keep = {},
+                      std::vector<std::uint8_t>* kept = nullptr) {
   using SurfaceMesh = CGAL::Surface_mesh<Point>;
   namespace SMS = CGAL::Surface_mesh_simplification;
   SurfaceMesh sm;
@@ -54,12 +60,36 @@ TriangleMesh decimate(const TriangleMesh& input, std::size_t faces) {
   if (faces < input.num_faces()) {
     SMS::Count_stop_predicate<SurfaceMesh> stop(faces * 3 / 2);
     SMS::GarlandHeckbert_plane_policies<SurfaceMesh, K> policies(sm);
-    SMS::edge_collapse(sm, stop,
-                       CGAL::parameters::get_cost(policies.get_cost())
-                           .get_placement(policies.get_placement())
-                           .filter(SMS::Bounded_normal_change_filter<>()));
+    if (keep.empty()) {
+      SMS::edge_collapse(sm, stop,
+                         CGAL::parameters::get_cost(policies.get_cost())
+                             .get_placement(policies.get_placement())
+                             .filter(SMS::Bounded_normal_change_filter<>()));
+    } else {
+      auto constrained = sm.add_property_map<SurfaceMesh::Edge_index, bool>("e:kept", false).first;
+      for (const auto e : sm.edges()) constrained[e] = keep[sm.vertex(e, 0).idx()] && keep[sm.vertex(e, 1).idx()];
+      using Placement = std::remove_cvref_t<decltype(policies.get_placement())>;
+      const SMS::Constrained_placement<Placement, decltype(constrained)> placement(constrained,
+                                                                                   policies.get_placement());
+      SMS::edge_collapse(sm, stop,
+                         CGAL::parameters::get_cost(policies.get_cost())
+                             .get_placement(placement)
+                             .edge_is_constrained_map(constrained)
+                             .filter(SMS::Bounded_normal_change_filter<>()));
+    }
   }
   sm.collect_garbage();
+  if (kept) {
+    // By position: a collapse can leave the other vertex of an edge at a kept vertex's point.
+    std::set<std::array<double, 3>> kept_points;
+    for (Index v = 0; v < keep.size(); ++v)
+      if (keep[v]) kept_points.insert({input.positions[v].x(), input.positions[v].y(), input.positions[v].z()});
+    kept->clear();
+    for (const auto v : sm.vertices()) {
+      const Point& p = sm.point(v);
+      kept->push_back(kept_points.count({p.x(), p.y(), p.z()}) > 0);
+    }
+  }
   TriangleMesh out;
   out.positions.reserve(sm.number_of_vertices());
   for (const auto v : sm.vertices()) out.positions.push_back(to_vec(sm.point(v)));
@@ -73,10 +103,12 @@ TriangleMesh decimate(const TriangleMesh& input, std::size_t faces) {
 }
 
 // A base face whose plane turns too far from the input's normal where its descendants at midpoints would lie
-// (kLookAhead levels down) passes that on to them. Flipping or splitting one of its edges often removes it.
-bool base_face_folds(int levels, const std::vector<Vec3>& x, const Triangle& t, const Surface& surface) {
+// (`look_ahead` levels down, at most `levels`) passes that on to them. Flipping or splitting one of its edges
+// often removes it.
+bool base_face_folds(int levels, int look_ahead, const std::vector<Vec3>& x, const Triangle& t,
+                     const Surface& surface) {
   thread_local std::vector<Vec3> points;
-  detail::descendant_centroids(x[t[0]], x[t[1]], x[t[2]], std::min(levels, kLookAhead), points);
+  detail::descendant_centroids(x[t[0]], x[t[1]], x[t[2]], std::min(levels, look_ahead), points);
   Index hint = kInvalidIndex;
   for (const Vec3& p : points) {
     const Surface::Hit hit = surface.closest(p, hint);
@@ -189,7 +221,7 @@ Vec3 split_point(const TriangleMesh& base, const Surface& surface, Index f, int 
 // of the faces.
 void repair_folding_base_faces(TriangleMesh& base, const Surface& surface, int levels) {
   BaseEdit edit(base);
-  auto bad = [&](const Triangle& t) { return base_face_folds(levels, base.positions, t, surface); };
+  auto bad = [&](const Triangle& t) { return base_face_folds(levels, kLookAhead, base.positions, t, surface); };
   std::size_t splits_left = base.num_faces() / 8;
   for (int pass = 0; pass < 8; ++pass) {
     bool changed = false;
@@ -237,45 +269,33 @@ void repair_folding_base_faces(TriangleMesh& base, const Surface& surface, int l
   }
 }
 
-// Splits the longest edge of each face of `faces` (once per face, the faces made by an earlier split skipped) at
-// the surface point nearest its midpoint, or at the midpoint where that point folds one of the new faces.
-void split_base_faces(TriangleMesh& base, const Surface& surface, int levels, const std::vector<Index>& faces) {
-  BaseEdit edit(base);
-  std::vector<std::uint8_t> touched(base.num_faces(), 0);
-  auto bad = [&](const Triangle& t) { return base_face_folds(levels, base.positions, t, surface); };
-  for (Index f : faces) {
-    if (touched[f]) continue;
-    const Triangle t = base.triangles[f];
-    const int k = longest_edge(base.positions, t);
-    const Index a = t[k], b = t[(k + 1) % 3];
-    const Index g = edit.across(a, b);
-    if (g != kInvalidIndex && touched[g]) continue;
-    const BaseEdit::Split after = edit.split_faces(f, k, g, base.num_vertices());
-    base.positions.push_back(split_point(base, surface, f, k, g));
-    if (std::any_of(after.faces.begin(), after.faces.begin() + after.count, bad))
-      base.positions.back() = (base.positions[a] + base.positions[b]) / 2.0;
-    edit.split(f, k, g);
-    touched[f] = 1;
-    if (g != kInvalidIndex) touched[g] = 1;
-    touched.resize(base.num_faces(), 1);
-  }
-}
-
 }  // namespace
 
 namespace {
 
-// The base mesh of about `base_faces` faces, its vertices on the input, its folding faces repaired.
-TriangleMesh make_base(const TriangleMesh& input, const Surface& surface, std::size_t base_faces, int levels) {
-  TriangleMesh base = decimate(input, base_faces);
-  // Base vertices onto the input, unless that folds one of their faces.
+// A base mesh and, per face, whether it is kept at the input's resolution (see refine_level()).
+struct Base {
+  TriangleMesh mesh;
+  std::vector<std::uint8_t> kept_faces;  // empty when no input vertex is kept
+};
+
+// The base mesh of about `base_faces` faces, its vertices on the input, its folding faces repaired. The input's
+// edges between two vertices marked in `keep` stay in it; its faces whose corners are all such vertices and which
+// do not fold down to the finest level (input faces do not) are flagged.
+Base make_base(const TriangleMesh& input, const Surface& surface, std::size_t base_faces, int levels,
+               const std::vector<std::uint8_t>& keep = {}) {
+  std::vector<std::uint8_t> kept;
+  Base result{decimate(input, base_faces, keep, &kept), {}};
+  TriangleMesh& base = result.mesh;
+  // Base vertices onto the input (kept ones are on it), unless that folds one of their faces.
   {
     std::vector<Vec3>& x = base.positions;
     const std::vector<Vec3> before = x;
     std::vector<Vec3> reference(base.num_faces());
     for (Index f = 0; f < base.num_faces(); ++f) reference[f] = raw_normal(before, base.triangles[f]);
     const std::vector<Vec3> facing = vertex_normals(base);
-    for (Index v = 0; v < x.size(); ++v) x[v] = surface.closest_facing(x[v], facing[v]).point;
+    for (Index v = 0; v < x.size(); ++v)
+      if (!kept[v]) x[v] = surface.closest_facing(x[v], facing[v]).point;
     for (int pass = 0; pass < 4; ++pass) {
       bool changed = false;
       for (Index f = 0; f < base.num_faces(); ++f)
@@ -286,20 +306,29 @@ TriangleMesh make_base(const TriangleMesh& input, const Surface& surface, std::s
     }
   }
   repair_folding_base_faces(base, surface, levels);
-  return base;
+  if (!keep.empty()) {
+    kept.resize(base.num_vertices(), 0);  // the repair's new vertices are not input vertices
+    result.kept_faces.assign(base.num_faces(), 0);
+    for (Index f = 0; f < base.num_faces(); ++f) {
+      const Triangle& t = base.triangles[f];
+      result.kept_faces[f] = kept[t[0]] && kept[t[1]] && kept[t[2]] &&
+                             !base_face_folds(levels, levels, base.positions, t, surface);
+    }
+  }
+  return result;
 }
 
 // The levels over `base`, and their quality (with the flipped faces listed in `flipped`, when given).
-RemeshResult refine_base(const TriangleMesh& input, const Surface& surface, TriangleMesh base,
-                         const RemeshOptions& options, std::vector<Index>* flipped) {
+RemeshResult refine_base(const TriangleMesh& input, const Surface& surface, Base base, const RemeshOptions& options,
+                         std::vector<Index>* flipped) {
   auto progress = [&](double f) {
     if (options.progress) options.progress(std::clamp(f, 0.0, 1.0));
   };
   RemeshResult r;
-  r.base = std::move(base);
+  r.base = std::move(base.mesh);
   TriangleMesh current = r.base;
   for (int level = 0; level < options.levels; ++level) {
-    detail::refine_level(current, surface, level, options, r);
+    detail::refine_level(current, surface, level, options, base.kept_faces, r);
     progress(0.3 + 0.6 * (level + 1) / options.levels);
   }
   r.mesh = std::move(current);
@@ -308,39 +337,102 @@ RemeshResult refine_base(const TriangleMesh& input, const Surface& surface, Tria
   return r;
 }
 
-// One remeshing over a base mesh of about `base_faces` faces.
+// One remeshing over a base mesh of about `base_faces` faces (the input kept where `keep` says).
 RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std::size_t base_faces,
-                         const RemeshOptions& options, std::vector<Index>* flipped) {
+                         const RemeshOptions& options, std::vector<Index>* flipped,
+                         const std::vector<std::uint8_t>& keep = {}) {
   if (options.progress) options.progress(0);
-  TriangleMesh base = make_base(input, surface, base_faces, options.levels);
+  Base base = make_base(input, surface, base_faces, options.levels, keep);
   if (options.progress) options.progress(0.3);
   return refine_base(input, surface, std::move(base), options, flipped);
 }
 
-// While faces are flipped, the base faces they descend from have their longest edge split and the levels are
-// made again. Each round splits the latest base again (where its own result flips faces); the result with the
-// fewest flipped faces is kept.
-void unfold(const TriangleMesh& input, const Surface& surface, const RemeshOptions& options, RemeshResult& r,
-            std::vector<Index> last) {
-  TriangleMesh base = r.base;
+// Input vertices within radius[i] of points[i], for any i: a walk over the input's faces from the one nearest
+// each point, through the faces that have a vertex within its radius.
+std::vector<std::uint8_t> vertices_near(const TriangleMesh& input, const Surface& surface,
+                                        const std::vector<Vec3>& points, const std::vector<double>& radius) {
+  const MeshTopology topo = build_topology(input.triangles, input.num_vertices());
+  std::vector<std::uint8_t> near(input.num_vertices(), 0);
+  std::vector<Index> seen(input.num_faces(), kInvalidIndex), stack;
+  for (Index i = 0; i < points.size(); ++i) {
+    const Vec3& p = points[i];
+    const double r2 = radius[i] * radius[i];
+    const Index start = surface.closest(p).face;
+    seen[start] = i;
+    stack.assign(1, start);
+    while (!stack.empty()) {
+      const Index f = stack.back();
+      stack.pop_back();
+      bool inside = f == start;
+      for (Index v : input.triangles[f])
+        if ((input.positions[v] - p).squaredNorm() <= r2) near[v] = 1, inside = true;
+      if (!inside) continue;
+      for (int k = 0; k < 3; ++k)
+        if (const Index g = topo.neighbor_face(f, k); g != kInvalidIndex && seen[g] != i) {
+          seen[g] = i;
+          stack.push_back(g);
+        }
+    }
+  }
+  return near;
+}
+
+// While faces are flipped: the input is kept (not decimated) around the base faces they descend from, within
+// each one's circumradius of its centroid, and the remeshing starts again, the kept faces on top of the base
+// size. An input
+// face passes the fold test at any depth (its descendants' centroids at midpoints lie on it), and the descendants
+// of kept base faces are checked down to the finest level (refine_level()), so none of them is left folding; what
+// can still fold lies around the kept regions, which grow from round to round. A round that keeps no new vertex
+// is the last; the result with the fewest flipped faces is kept.
+void unfold(const TriangleMesh& input, const Surface& surface, std::size_t base_faces, const RemeshOptions& options,
+            RemeshResult& r, std::vector<Index> last) {
+  std::vector<std::uint8_t> keep(input.num_vertices(), 0);
+  RemeshResult latest_result;
+  const RemeshResult* latest = &r;
   std::size_t best = last.size();
+  const double first_max = r.quality.max_percent;
   for (int round = 0; round < options.unfold_rounds && !last.empty(); ++round) {
-    if (options.restarted)
-      options.restarted(fmt::format(
-          "{} faces are flipped: again with the base faces they descend from split (round {})", last.size(),
-          round + 1));
     std::vector<Index> parents;  // canonical numbering: face f descends from base face f >> 2 levels
     for (Index f : last) parents.push_back(f >> (2 * options.levels));
     parents.erase(std::unique(parents.begin(), parents.end()), parents.end());
-    split_base_faces(base, surface, options.levels, parents);
+    std::vector<Vec3> centres;
+    std::vector<double> radii;
+    for (Index b : parents) {
+      const Triangle& t = latest->base.triangles[b];
+      const auto& x = latest->base.positions;
+      const Vec3 c = (x[t[0]] + x[t[1]] + x[t[2]]) / 3.0;
+      centres.push_back(c);
+      radii.push_back(std::max({(x[t[0]] - c).norm(), (x[t[1]] - c).norm(), (x[t[2]] - c).norm()}));
+    }
+    // Where the input is kept there already (what folds is then around it), twice and four times as far.
+    bool grew = false;
+    for (int scale = 1; scale <= 4 && !grew; scale *= 2) {
+      const std::vector<std::uint8_t> near = vertices_near(input, surface, centres, radii);
+      for (Index v = 0; v < keep.size(); ++v)
+        if (near[v] && !keep[v]) keep[v] = 1, grew = true;
+      for (double& radius : radii) radius *= 2;
+    }
+    // The kept input faces come on top of the base size, so that the rest is not decimated further; as with the
+    // automatic base, the output stays within 8M faces (or the size it has).
+    std::size_t kept_faces = 0;
+    for (const Triangle& t : input.triangles) kept_faces += keep[t[0]] && keep[t[1]] && keep[t[2]];
+    const std::size_t largest_output = std::max<std::size_t>(std::size_t{1} << 23, r.mesh.num_faces());
+    if (!grew || ((base_faces + kept_faces) << (2 * options.levels)) > largest_output) break;
+    if (options.restarted)
+      options.restarted(fmt::format("{} faces are flipped: again with the input kept around them (round {})",
+                                    last.size(), round + 1));
     std::vector<Index> next_flipped;
-    RemeshResult next = refine_base(input, surface, base, options, &next_flipped);
+    latest_result = remesh_once(input, surface, base_faces + kept_faces, options, &next_flipped, keep);
+    latest = &latest_result;
     last = std::move(next_flipped);
-    if (last.size() < best) {
+    // Fewer flipped faces, and within the distance target or at most a fifth farther than before the rounds.
+    const double allowed = std::max(options.max_hausdorff_percent, 1.2 * first_max);
+    if (last.size() < best && latest_result.quality.max_percent <= allowed) {
       best = last.size();
-      next.attempts = r.attempts;
-      next.unfolded = round + 1;
-      r = std::move(next);
+      latest_result.attempts = r.attempts;
+      latest_result.unfolded = round + 1;
+      r = std::move(latest_result);
+      latest = &r;
     }
   }
 }
@@ -359,7 +451,7 @@ RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
   std::vector<Index> flipped;
   if (options.base_faces > 0) {
     RemeshResult r = remesh_once(input, surface, options.base_faces, options, &flipped);
-    unfold(input, surface, options, r, std::move(flipped));
+    unfold(input, surface, options.base_faces, options, r, std::move(flipped));
     return r;
   }
   // Automatic base: a base too coarse for thin parts (an elephant's tusks, a dragon's claws) leaves them out, or
@@ -371,6 +463,7 @@ RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
   const std::size_t largest = std::max<std::size_t>(base_faces, input.num_faces() / 4);
   const std::size_t largest_output = std::size_t{1} << 23;
   RemeshResult best = remesh_once(input, surface, base_faces, options, &flipped);
+  std::size_t best_base_faces = base_faces;
   for (int attempt = 2; attempt <= options.max_attempts && options.measure_quality; ++attempt) {
     if (best.quality.max_percent <= options.max_hausdorff_percent || 2 * base_faces > largest ||
         (2 * base_faces << (2 * options.levels)) > largest_output)
@@ -384,12 +477,13 @@ RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
     next.attempts = attempt;
     if (next.quality.max_percent < best.quality.max_percent) {
       best = std::move(next);
+      best_base_faces = base_faces;
       flipped = std::move(next_flipped);
     } else {
       best.attempts = attempt;
     }
   }
-  unfold(input, surface, options, best, std::move(flipped));
+  unfold(input, surface, best_base_faces, options, best, std::move(flipped));
   return best;
 }
 

@@ -8,6 +8,7 @@
 #include <rugosa/remesh.hpp>
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -19,7 +20,8 @@ inline constexpr std::size_t kMinParallel = 1 << 14;  // surface queries: a thre
 // their edges' midpoints lie in its plane, and their nearest input normals differ a little from its own.
 inline constexpr double kMinCos = 0.1;
 // How many levels below a face its descendants at midpoints are checked: 1, the centroids of its 4 children
-// (2 and 3 were measured worse: more faces can then never pass; docs/benchmarks.md).
+// (2 and 3 were measured worse: more faces can then never pass; docs/benchmarks.md). Faces that descend from a
+// kept base face (see refine_level()) are checked down to the finest level instead.
 inline constexpr int kLookAhead = 1;
 
 // A surface for closest points (rugosa's BVH), and optionally rays (CGAL's AABB tree) and normals.
@@ -83,8 +85,11 @@ void descendant_centroids(const Vec3& a, const Vec3& b, const Vec3& c, int depth
 RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& output, std::vector<Index>* flipped_faces);
 
 // One round of 1-to-4 splitting of `current` (level `level` of options.levels), its new vertices placed on the
-// surface where no face folds; adds the placements to r's counts.
+// surface where no face folds; adds the placements to r's counts. `kept_base` (empty, or one flag per base face):
+// the faces that descend from a flagged base face are checked at the centroids of all their descendants down to
+// the finest level, not only kLookAhead levels down. A flagged base face that passes that check itself (as an
+// input face does) then has no folding descendant: each face can fall back to its parent's plane.
 void refine_level(TriangleMesh& current, const Surface& surface, int level, const RemeshOptions& options,
-                  RemeshResult& r);
+                  const std::vector<std::uint8_t>& kept_base, RemeshResult& r);
 
 }  // namespace rugosa::detail

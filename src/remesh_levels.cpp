@@ -25,7 +25,7 @@ enum class Placement : int { AlongNormal, Closest, Relaxed, Quarter, Half, Predi
 }  // namespace
 
 void refine_level(TriangleMesh& current, const Surface& surface, int level, const RemeshOptions& options,
-                  RemeshResult& r) {
+                  const std::vector<std::uint8_t>& kept_base, RemeshResult& r) {
   const LiftingOptions prediction{.predict = Prediction::Zorin};
   const SubdivisionHierarchy h = hierarchy_from_base(current.triangles, current.num_vertices(), 1);
   const LiftingTransform transform(h, prediction);
@@ -67,23 +67,34 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
   // its centroid (the quality report counts it as flipped beyond 90), or has no area.
   // Below the finest level a face is checked at the centroids its descendants would have at their edges'
   // midpoints, where they lie in its plane (the last placement they can fall back to), up to kLookAhead levels.
-  const int depth = std::min(options.levels - 1 - level, kLookAhead);
-  const std::size_t samples = std::size_t{1} << (2 * depth);
-  std::vector<Vec3> reference(samples * fine.size());
+  // Faces that descend from a kept base face look down to the finest level (the canonical numbering puts the
+  // children of face f at 4f to 4f + 3, so face f of this level descends from base face f >> 2 (level + 1)). Why:
+  // a face that passes there has children at its midpoints, in its plane, that pass there too, so a kept base face
+  // that passes (an input face does) leaves no descendant folding; with one level of look-ahead a descendant can be
+  // left with no placement that passes (docs/design.md).
+  const int remaining = options.levels - 1 - level;
+  auto depth_of = [&](Index f) {
+    const bool kept = !kept_base.empty() && kept_base[f >> (2 * (level + 1))];
+    return kept ? remaining : std::min(remaining, kLookAhead);
+  };
+  std::vector<std::size_t> first_sample(fine.size() + 1, 0);  // face f's samples: first_sample[f] to [f + 1]
+  for (Index f = 0; f < fine.size(); ++f)
+    first_sample[f + 1] = first_sample[f] + (std::size_t{1} << (2 * depth_of(f)));
+  std::vector<Vec3> reference(first_sample.back());
   auto refresh = [&](Index f, Index hint = kInvalidIndex) {
     thread_local std::vector<Vec3> points;
     const Triangle& t = fine[f];
-    descendant_centroids(x[t[0]], x[t[1]], x[t[2]], depth, points);
-    for (std::size_t k = 0; k < samples; ++k) {
+    descendant_centroids(x[t[0]], x[t[1]], x[t[2]], depth_of(f), points);
+    for (std::size_t k = 0; k < points.size(); ++k) {
       const Surface::Hit hit = surface.closest(points[k], hint);
-      reference[samples * f + k] = surface.normal_at(hit);
+      reference[first_sample[f] + k] = surface.normal_at(hit);
       hint = hit.face;
     }
     return hint;
   };
   auto face_folds = [&](Index f) {
-    for (std::size_t k = 0; k < samples; ++k)
-      if (folds(x, fine[f], reference[samples * f + k], min_area2, kMinCos)) return true;
+    for (std::size_t k = first_sample[f]; k < first_sample[f + 1]; ++k)
+      if (folds(x, fine[f], reference[k], min_area2, kMinCos)) return true;
     return false;
   };
   detail::for_two_halves(fine.size(), kMinParallel, [&](std::size_t first, std::size_t last) {
@@ -195,7 +206,7 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
         const Vec3 c = neighbour_centroid(v);
         Vec3 facing = Vec3::Zero(), own = Vec3::Zero();  // the input's normals where v's faces are; their own
         for (Index g : around) {
-          facing += reference[samples * g];
+          facing += reference[first_sample[g]];  // the finest level: one sample per face
           own += raw_normal(x, fine[g]);
         }
         bool better = false;

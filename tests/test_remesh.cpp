@@ -3,6 +3,7 @@
 #include "test_helpers.hpp"
 
 #include <rugosa/errors.hpp>
+#include <rugosa/examples.hpp>
 #include <rugosa/hierarchy.hpp>
 #include <rugosa/io.hpp>
 #include <rugosa/remesh.hpp>
@@ -47,6 +48,33 @@ TEST(Remesh, TetrahedronTwoLevelsLiesOnItsSurface) {
   EXPECT_EQ(r.along_normal + r.closest_point + r.relaxed + r.kept_prediction + r.midpoint, 6u + 24u);
 }
 
+TEST(Remesh, ZeroAreaFacesGoAndATinyComponentStays) {
+  // A subdivided sphere (1,280 faces) with one vertex moved onto a neighbour: the faces on that edge have no area
+  // (tolerated input). Beside it, a tetrahedron a thousandth of its size: a component of 4 faces.
+  TriangleMesh input = make_example(ExampleShape::Sphere, {.levels = 3}).mesh;
+  const Triangle t = input.triangles[0];
+  input.positions[t[1]] = input.positions[t[0]];
+  const ValidationReport before = validate(input);
+  EXPECT_GT(before.zero_area_faces, 0u);
+  const TriangleMesh tetra = test::tetrahedron();
+  const Index offset = input.num_vertices();
+  for (const Vec3& p : tetra.positions) input.positions.push_back(Vec3(3, 0, 0) + 1e-3 * p);
+  for (const Triangle& f : tetra.triangles) input.triangles.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
+  const RemeshResult r = remesh(input, {.levels = 2});
+  EXPECT_EQ(recover_hierarchy(r.mesh).depth(), 2);
+  expect_same_topology(input, r.mesh);  // two components
+  EXPECT_EQ(r.quality.degenerate_faces, 0u);
+  EXPECT_EQ(r.quality.flipped_faces, 0u);
+  // Near the dent the moved vertex makes, a base of at most a quarter of these few input faces stays within 1%.
+  EXPECT_LT(r.quality.max_percent, 1.0);
+  // The tetrahedron cannot lose a face (the edge collapse keeps the topology): 4 base faces, 64 output faces.
+  const ValidationReport after = validate(r.mesh);
+  EXPECT_EQ(after.zero_area_faces, 0u);
+  std::size_t near_tetra = 0;
+  for (const Triangle& f : r.mesh.triangles) near_tetra += r.mesh.positions[f[0]].x() > 2;
+  EXPECT_EQ(near_tetra, 64u);
+}
+
 TEST(RemeshQuality, CountsExactlyTheReversedFaces) {
   // 64 faces on the tetrahedron's faces, 24 of them along its sharp edges, where a face's centroid is as near to
   // one input face as it may be to a neighbour of it.
@@ -88,9 +116,10 @@ TEST(Remesh, CgalDemoMeshesKeepTopologyAndStayClose) {
     std::size_t base_faces;
   };
   // ChineseDragon-10kv has two boundary loops; elephant has genus 3. Both need the automatic base to grow (their
-  // thin parts); 3 levels keep the test short and give the same maximum as 4 (docs/benchmarks.md).
-  // On armadillo the base repair flips and splits edges (which must keep the surface closed).
-  for (const Case c : {Case{"elephant.off", 3, 0}, Case{"ChineseDragon-10kv.off", 3, 0}, Case{"bunny00.off", 4, 1200},
+  // thin parts); 3 levels keep the elephant short and give the same maximum as 4 (docs/benchmarks.md). The
+  // dragon runs at the 4 levels, where faces over its thinnest parts flip until the unfolding rounds
+  // keep the input there. On armadillo the base repair flips and splits edges (which must keep the surface closed).
+  for (const Case c : {Case{"elephant.off", 3, 0}, Case{"ChineseDragon-10kv.off", 4, 0}, Case{"bunny00.off", 4, 1200},
                        Case{"armadillo.off", 3, 3248}}) {
     SCOPED_TRACE(c.name);
     const TriangleMesh input = read_mesh(demo_mesh(c.name)).mesh;
@@ -105,12 +134,11 @@ TEST(Remesh, CgalDemoMeshesKeepTopologyAndStayClose) {
     EXPECT_EQ(r.quality.flipped_faces, 0u);
     EXPECT_EQ(r.quality.degenerate_faces, 0u);
     if (std::string(c.name) == "ChineseDragon-10kv.off") {
-      // Without the unfolding round a few faces flip (strips over its thinnest parts, docs/benchmarks.md); the
-      // round splits the base faces they descend from, and keeps the result only because fewer faces flip.
-      const RemeshResult plain = remesh(input, {.levels = c.levels, .unfold_rounds = 0});
-      EXPECT_GT(plain.quality.flipped_faces, 0u);
-      EXPECT_GT(r.base.num_faces(), plain.base.num_faces());
-      EXPECT_EQ(r.attempts, plain.attempts);
+      // A round's result is kept only when it has fewer flipped faces than the one before, and rounds run only
+      // while faces are flipped: so the first remeshing had some (docs/benchmarks.md), and a round removed them.
+      EXPECT_GT(r.unfolded, 0);
+    } else {
+      EXPECT_EQ(r.unfolded, 0);  // nothing flipped: no round ran
     }
     if (c.base_faces == 0) {
       EXPECT_GT(r.attempts, 1) << "the first base (faces / 16) is too coarse for this mesh";

@@ -28,10 +28,13 @@ struct RemeshOptions {
   /// Check that the input is a manifold mesh (require_manifold()). false skips it, for a mesh the caller has
   /// checked (the CLI checks it itself, for a message that names the file).
   bool check_manifold = true;
-  /// Rounds of unfolding (with measure_quality): while faces are flipped, the base faces they descend from have
-  /// their longest edge split and the levels are made again; the result with the fewest flipped faces is kept
-  /// (RemeshResult::unfolded). Each round costs about one remeshing, and only when faces are flipped. 0: none.
-  int unfold_rounds = 1;
+  /// Rounds of unfolding (with measure_quality): while faces are flipped, the input is kept as it is (not
+  /// decimated) around the base faces they descend from, and the remeshing starts again with the kept faces on
+  /// top of the base size; kept regions grow from round to round, and the rounds stop when none grows (or the
+  /// output would pass 8M faces). The result with the fewest flipped faces, within max_hausdorff_percent or at
+  /// most 1.2 times the distance before the rounds, is kept (RemeshResult::unfolded). Each round costs about one
+  /// remeshing, and only when faces are flipped. 0: none.
+  int unfold_rounds = 8;
   /// Called with the fraction done of the current attempt, from 0 to 1 (for a progress bar); may be empty.
   std::function<void(double)> progress;
   /// Called when the remeshing starts again (a new attempt or an unfolding round), with why; may be empty.
@@ -71,7 +74,7 @@ struct RemeshResult {
 /// vertices step back: closest point, relaxed point, prediction, edge midpoint. Genus, components and boundary
 /// loops are kept. With the automatic base size, a base too coarse for the input's thin parts is doubled until the
 /// Hausdorff distance meets RemeshOptions::max_hausdorff_percent (the best attempt is returned); then, while faces
-/// are flipped, RemeshOptions::unfold_rounds refine the base where they are.
+/// are flipped, RemeshOptions::unfold_rounds keep the input's own faces in the base where they are.
 /// \throw MeshError for a non-manifold or empty mesh; InvalidArgument for bad options.
 RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options = {});
 
