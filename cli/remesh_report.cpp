@@ -79,7 +79,7 @@ std::string remesh_report_text(const nlohmann::ordered_json& j) {
       "  flipped faces {}, degenerate faces {}\n"
       "  new vertices: {} along the normal, {} at the closest point, {} relaxed, {} kept at the "
       "prediction, {} at the edge midpoint\n"
-      "  topology: genus {}, {} components, {} boundary loops (input: {}, {}, {})\n",
+      "  topology: genus {}, components {}, boundary loops {} (input: {}, {}, {})\n",
       j["levels"].get<int>(), j["base"]["faces"].get<std::size_t>(), j["output"]["vertices"].get<std::size_t>(),
       j["output"]["faces"].get<std::size_t>(), j["recovered_levels"].get<int>(), hd["max"].get<double>(),
       hd["input_to_output_max"].get<double>(), hd["output_to_input_max"].get<double>(), hd["rms"].get<double>(),

@@ -347,8 +347,8 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
   return refine_base(input, surface, std::move(base), options, flipped);
 }
 
-// Input vertices within radius[i] of points[i], for any i: a walk over the input's faces from the one nearest
-// each point, through the faces that have a vertex within its radius.
+// Input vertices within radius[i] of points[i], for any i, and the corners of the input face nearest each point:
+// a walk over the input's faces from that one, through the faces that have a vertex within the radius.
 std::vector<std::uint8_t> vertices_near(const TriangleMesh& input, const Surface& surface,
                                         const std::vector<Vec3>& points, const std::vector<double>& radius) {
   const MeshTopology topo = build_topology(input.triangles, input.num_vertices());
@@ -363,9 +363,9 @@ std::vector<std::uint8_t> vertices_near(const TriangleMesh& input, const Surface
     while (!stack.empty()) {
       const Index f = stack.back();
       stack.pop_back();
-      bool inside = f == start;
+      bool inside = f == start;  // the face nearest the point counts whole, however small the radius
       for (Index v : input.triangles[f])
-        if ((input.positions[v] - p).squaredNorm() <= r2) near[v] = 1, inside = true;
+        if (f == start || (input.positions[v] - p).squaredNorm() <= r2) near[v] = 1, inside = true;
       if (!inside) continue;
       for (int k = 0; k < 3; ++k)
         if (const Index g = topo.neighbor_face(f, k); g != kInvalidIndex && seen[g] != i) {
@@ -419,8 +419,9 @@ void unfold(const TriangleMesh& input, const Surface& surface, std::size_t base_
     const std::size_t largest_output = std::max<std::size_t>(std::size_t{1} << 23, r.mesh.num_faces());
     if (!grew || ((base_faces + kept_faces) << (2 * options.levels)) > largest_output) break;
     if (options.restarted)
-      options.restarted(fmt::format("{} faces are flipped: again with the input kept around them (round {})",
-                                    last.size(), round + 1));
+      options.restarted(fmt::format("{} {} flipped: again with the input kept around {} (round {})", last.size(),
+                                    last.size() == 1 ? "face is" : "faces are", last.size() == 1 ? "it" : "them",
+                                    round + 1));
     std::vector<Index> next_flipped;
     latest_result = remesh_once(input, surface, base_faces + kept_faces, options, &next_flipped, keep);
     latest = &latest_result;

@@ -187,6 +187,14 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
   // connectivity): a vertex of a face that still folds goes to the surface point nearest its neighbours'
   // centroid, or to that centroid, where fewer of its faces fold there. Boundary vertices stay.
   if (level + 1 == options.levels) {
+    // The folding faces among `faces`, where a descendant of a kept base face weighs more than all others: none of
+    // them folds after the step-back, and a move below must not trade one of them for others.
+    auto folding_weight = [&](const std::vector<Index>& faces) {
+      std::size_t weight = 0;
+      for (Index g : faces)
+        if (face_folds(g)) weight += !kept_base.empty() && kept_base[g >> (2 * (level + 1))] ? faces.size() + 1 : 1;
+      return weight;
+    };
     for (int pass = 0; pass < 8; ++pass) {
       std::vector<Index> stuck;
       for (Index f = 0; f < fine.size(); ++f)
@@ -198,7 +206,7 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
         if (on_boundary(v)) continue;
         faces_around(v);
         auto folding = [&] {
-          return std::count_if(around.begin(), around.end(), [&](Index g) { return face_folds(g); });
+          return folding_weight(around);
         };
         const auto before_count = folding();
         if (before_count == 0) continue;
@@ -237,7 +245,7 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
       if (!face_folds(f)) continue;
       const Triangle t = fine[f];
       faces_around_all(t, region);
-      auto folding = [&] { return std::count_if(region.begin(), region.end(), [&](Index g) { return face_folds(g); }); };
+      auto folding = [&] { return folding_weight(region); };
       const auto before_count = folding();
       for (int k = 0; k < 3; ++k) before[k] = x[t[k]];
       bool better = false;
@@ -277,7 +285,7 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
       patch.erase(std::remove_if(patch.begin(), patch.end(), on_boundary), patch.end());
       faces_around_all(patch, region);
       auto folding = [&] {
-        return std::count_if(region.begin(), region.end(), [&](Index g) { return face_folds(g); });
+        return folding_weight(region);
       };
       auto best_count = folding();
       best.clear();
