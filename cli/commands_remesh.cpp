@@ -18,6 +18,7 @@ void add_remesh_command(CLI::App& app) {
     std::string input, output;
     int levels = 4;
     std::size_t base_faces = 0;
+    std::size_t max_faces = RemeshOptions{}.max_faces;
     double max_hausdorff = 0.5;
     int unfold_rounds = RemeshOptions{}.unfold_rounds;
     bool json = false;
@@ -30,7 +31,12 @@ void add_remesh_command(CLI::App& app) {
       ->default_val(4)
       ->check(CLI::Range(1, 8));
   cmd->add_option("--base-faces", s->base_faces,
-                  "Faces of the base mesh (default: the input's faces / 16, doubled while --max-hausdorff is not met)");
+                  "Faces of the base mesh (default: the input's faces / 16 within --max-faces, doubled while "
+                  "--max-hausdorff is not met)");
+  cmd->add_option("--max-faces", s->max_faces,
+                  "Most faces of the output: the automatic base fits it, a larger --base-faces is refused")
+      ->default_val(RemeshOptions{}.max_faces)
+      ->check(CLI::Range(std::size_t{1}, kMaxRemeshFaces));
   cmd->add_option("--max-hausdorff", s->max_hausdorff,
                   "Target Hausdorff distance in % of the bounding-box diagonal for the automatic base (0: one try)")
       ->default_val(0.5)
@@ -48,6 +54,7 @@ void add_remesh_command(CLI::App& app) {
                                                 {.levels = s->levels,
                                                  .base_faces = s->base_faces,
                                                  .max_hausdorff_percent = s->max_hausdorff,
+                                                 .max_faces = s->max_faces,
                                                  .unfold_rounds = s->unfold_rounds});
     write_mesh(s->output, r.mesh);
     const nlohmann::ordered_json report = remesh_report(file.mesh, r, s->levels);

@@ -36,6 +36,7 @@ struct SegmentSettings {
   bool auto_threshold = false, snapshots = false, report = false, remesh = false;
   int remesh_levels = 4;
   std::size_t base_faces = 0;
+  std::size_t max_faces = RemeshOptions{}.max_faces;
   std::string up = "+Y";  // of the report's viewer
   std::vector<double> view = {35, 17};  // yaw, pitch in degrees
 };
@@ -68,7 +69,8 @@ void run_segment(const SegmentSettings& s) {
   double seconds_remesh = 0;
   if (s.remesh) {
     const auto t0 = std::chrono::steady_clock::now();
-    remeshed = remesh_with_progress(file.mesh, s.mesh, {.levels = s.remesh_levels, .base_faces = s.base_faces});
+    remeshed = remesh_with_progress(
+        file.mesh, s.mesh, {.levels = s.remesh_levels, .base_faces = s.base_faces, .max_faces = s.max_faces});
     seconds_remesh = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   const TriangleMesh& mesh = remeshed ? remeshed->mesh : file.mesh;
@@ -299,8 +301,12 @@ void add_segment_command(CLI::App& app) {
   cmd->add_flag("--remesh", s->remesh,
                 "Segment a semi-regular remeshing (see rugosa remesh) and carry the labels back to this mesh");
   cmd->add_option("--remesh-levels", s->remesh_levels, "Levels of the remeshing")->default_val(4)->check(CLI::Range(1, 8));
-  cmd->add_option("--base-faces", s->base_faces, "Faces of the remeshing's base mesh (default: input faces / 16, doubled until the Hausdorff distance is "
-                  "at most 0.5% of the diagonal)");
+  cmd->add_option("--base-faces", s->base_faces,
+                  "Faces of the remeshing's base mesh (default: input faces / 16 within --max-faces, doubled "
+                  "until the Hausdorff distance is at most 0.5% of the diagonal)");
+  cmd->add_option("--max-faces", s->max_faces, "Most faces of the remeshing (see rugosa remesh --max-faces)")
+      ->default_val(RemeshOptions{}.max_faces)
+      ->check(CLI::Range(std::size_t{1}, kMaxRemeshFaces));
   cmd->add_option("--up", s->up, "Up axis of the report's viewer (+Y +Z +X -Y -Z -X)")->default_val("+Y")->transform(up_axis);
   cmd->add_option("--view", s->view, "Snapshot view: yaw,pitch in degrees")->delimiter(',')->expected(2);
   cmd->callback([s] { run_segment(*s); });

@@ -35,6 +35,8 @@ RemeshResult remesh_with_progress(const TriangleMesh& input, const std::string& 
     return remesh(input, options);
   } catch (const MeshError& e) {
     throw MeshError(source + ": " + e.what());
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(source + ": " + e.what());
   }
 }
 

@@ -337,12 +337,28 @@ RemeshResult refine_base(const TriangleMesh& input, const Surface& surface, Base
   return r;
 }
 
+// The largest base size to ask for that keeps the output within options.max_faces, with room for the base
+// repair's splits (at most a quarter more faces).
+std::size_t fitting_base(const RemeshOptions& options) {
+  return std::max<std::size_t>(1, (options.max_faces >> (2 * options.levels)) * 4 / 5);
+}
+
 // One remeshing over a base mesh of about `base_faces` faces (the input kept where `keep` says).
+// A base that would make more than options.max_faces output faces is refused (InvalidArgument), or, with
+// `too_large_ok`, gives an empty result.
 RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std::size_t base_faces,
                          const RemeshOptions& options, std::vector<Index>* flipped,
-                         const std::vector<std::uint8_t>& keep = {}) {
+                         const std::vector<std::uint8_t>& keep = {}, bool too_large_ok = false) {
   if (options.progress) options.progress(0);
   Base base = make_base(input, surface, base_faces, options.levels, keep);
+  if (base.mesh.num_faces() > (options.max_faces >> (2 * options.levels))) {
+    if (too_large_ok) return {};
+    throw InvalidArgument(fmt::format(
+        "a base mesh of {} faces at {} levels would give {} faces, more than the limit of {} (max_faces): the "
+        "input's components need that many base faces; ask for fewer levels or a higher limit",
+        base.mesh.num_faces(), options.levels, std::size_t{base.mesh.num_faces()} << (2 * options.levels),
+        options.max_faces));
+  }
   if (options.progress) options.progress(0.3);
   return refine_base(input, surface, std::move(base), options, flipped);
 }
@@ -412,18 +428,23 @@ void unfold(const TriangleMesh& input, const Surface& surface, std::size_t base_
         if (near[v] && !keep[v]) keep[v] = 1, grew = true;
       for (double& radius : radii) radius *= 2;
     }
-    // The kept input faces come on top of the base size, so that the rest is not decimated further; as with the
-    // automatic base, the output stays within 8M faces (or the size it has).
+    // The kept input faces come on top of the base size, so that the rest is not decimated further; where the
+    // output would not fit options.max_faces, the rest is decimated a little further, up to half the base.
     std::size_t kept_faces = 0;
     for (const Triangle& t : input.triangles) kept_faces += keep[t[0]] && keep[t[1]] && keep[t[2]];
-    const std::size_t largest_output = std::max<std::size_t>(std::size_t{1} << 23, r.mesh.num_faces());
-    if (!grew || ((base_faces + kept_faces) << (2 * options.levels)) > largest_output) break;
+    if (!grew) break;
+    std::size_t target = base_faces + kept_faces;
+    if (target > fitting_base(options)) {
+      target = fitting_base(options);
+      if (2 * kept_faces > target) break;
+    }
     if (options.restarted)
       options.restarted(fmt::format("{} {} flipped: again with the input kept around {} (round {})", last.size(),
                                     last.size() == 1 ? "face is" : "faces are", last.size() == 1 ? "it" : "them",
                                     round + 1));
     std::vector<Index> next_flipped;
-    latest_result = remesh_once(input, surface, base_faces + kept_faces, options, &next_flipped, keep);
+    latest_result = remesh_once(input, surface, target, options, &next_flipped, keep, true);
+    if (latest_result.mesh.num_faces() == 0) break;  // the kept faces did not decimate to fit max_faces
     latest = &latest_result;
     last = std::move(next_flipped);
     // Fewer flipped faces, and within the distance target or at most a fifth farther than before the rounds.
@@ -446,6 +467,13 @@ RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
   if (options.max_attempts < 1) throw InvalidArgument("remeshing needs at least one attempt");
   if (options.unfold_rounds < 0)
     throw InvalidArgument(fmt::format("unfolding rounds must be 0 or more, not {}", options.unfold_rounds));
+  if (options.max_faces < 1 || options.max_faces > kMaxRemeshFaces)
+    throw InvalidArgument(fmt::format("the remeshing's face limit must be 1 to {}, not {}", kMaxRemeshFaces,
+                                      options.max_faces));
+  if (options.base_faces > (options.max_faces >> (2 * options.levels)))
+    throw InvalidArgument(fmt::format("a base mesh of {} faces at {} levels would give more than the limit of {} "
+                                      "faces (max_faces): ask for fewer base faces or levels, or a higher limit",
+                                      options.base_faces, options.levels, options.max_faces));
   if (input.num_faces() == 0) throw MeshError("no faces to remesh");
   if (options.check_manifold) require_manifold(input, "the mesh to remesh");
   const Surface surface(input, true, true);
@@ -458,16 +486,15 @@ RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
   // Automatic base: a base too coarse for thin parts (an elephant's tusks, a dragon's claws) leaves them out, or
   // spans them with faces far from the surface. A finer base fixes both, but each doubling doubles the output, so
   // it stops as soon as the target is met.
-  // Growth stops at a quarter of the input's faces, and before the output would pass 8M faces (about 1 GB), so
-  // that a large scan does not grow out of memory.
-  std::size_t base_faces = std::max<std::size_t>(64, input.num_faces() / 16);
+  // Growth stops at a quarter of the input's faces, and before the output would pass max_faces, so that a large
+  // scan does not grow out of memory (and starts where the output fits).
+  std::size_t base_faces = std::min(std::max<std::size_t>(64, input.num_faces() / 16), fitting_base(options));
   const std::size_t largest = std::max<std::size_t>(base_faces, input.num_faces() / 4);
-  const std::size_t largest_output = std::size_t{1} << 23;
   RemeshResult best = remesh_once(input, surface, base_faces, options, &flipped);
   std::size_t best_base_faces = base_faces;
   for (int attempt = 2; attempt <= options.max_attempts && options.measure_quality; ++attempt) {
     if (best.quality.max_percent <= options.max_hausdorff_percent || 2 * base_faces > largest ||
-        (2 * base_faces << (2 * options.levels)) > largest_output)
+        2 * base_faces > fitting_base(options))
       break;
     base_faces *= 2;
     if (options.restarted)

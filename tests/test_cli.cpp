@@ -509,6 +509,18 @@ TEST_F(Cli, RemeshAndSegmentTheOriginal) {
   const auto summary = nlohmann::json::parse(slurp(seg / "summary.json"));
   EXPECT_EQ(summary["original_faces"], 4);
   EXPECT_EQ(summary["remesh"]["levels"], 3);
+
+  // An output past --max-faces is refused with a line naming the file, and nothing is written.
+  const fs::path big = dir_ / "big.ply", big_seg = dir_ / "big-seg";
+  r = run("remesh \"" + tetra.string() + "\" -o \"" + big.string() + "\" --levels 3 --base-faces 4 --max-faces 255");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "rugosa: error: " + tetra.string() + ": a base mesh of 4 faces at 3 levels would give more than the "
+                   "limit of 255 faces (max_faces): ask for fewer base faces or levels, or a higher limit\n");
+  EXPECT_FALSE(fs::exists(big));
+  r = run("segment \"" + tetra.string() + "\" -o \"" + big_seg.string() + "\" --remesh --remesh-levels 8 --base-faces 100000");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("more than the limit of 8388608 faces"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(big_seg));
 }
 
 TEST_F(Cli, CompareScoresTheSegmentationAgainstTheTruth) {

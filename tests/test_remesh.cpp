@@ -168,3 +168,40 @@ TEST(Remesh, AutomaticBaseGrowsOnlyUntilTheTargetIsMet) {
   EXPECT_THROW(remesh(input, {.max_attempts = 0}), InvalidArgument);
   EXPECT_THROW(remesh(input, {.unfold_rounds = -1}), InvalidArgument);
 }
+
+TEST(Remesh, TheOutputStaysWithinItsFaceLimit) {
+  // A subdivided sphere of 5,120 faces: the automatic base would be 320 faces, 5,120 output faces at 2 levels.
+  const TriangleMesh input = make_example(ExampleShape::Sphere, {.levels = 4}).mesh;
+  ASSERT_EQ(input.num_faces(), 5120u);
+  const RemeshResult free = remesh(input, {.levels = 2, .max_attempts = 1});
+  EXPECT_EQ(free.base.num_faces(), 320u);
+  // With a limit of 1,600 faces the base starts at 100 * 4 / 5 = 80 faces (decimated to at most that), and no
+  // attempt or round grows it past 100.
+  const RemeshResult capped = remesh(input, {.levels = 2, .max_faces = 1600});
+  EXPECT_LE(capped.base.num_faces(), 100u);
+  EXPECT_LE(capped.mesh.num_faces(), 1600u);
+  EXPECT_EQ(capped.mesh.num_faces(), 16 * capped.base.num_faces());
+  // A base that cannot fit is refused before any work: 101 faces make 1,616.
+  EXPECT_THROW(remesh(input, {.levels = 2, .base_faces = 101, .max_faces = 1600}), InvalidArgument);
+  EXPECT_NO_THROW(remesh(input, {.levels = 2, .base_faces = 100, .max_faces = 1600}));
+  // 8 levels over a base of 10,000 faces would be 655M faces: refused, whatever the input.
+  EXPECT_THROW(remesh(input, {.levels = 8, .base_faces = 10000}), InvalidArgument);
+  EXPECT_THROW(remesh(input, {.max_faces = 0}), InvalidArgument);
+  EXPECT_THROW(remesh(input, {.max_faces = kMaxRemeshFaces + 1}), InvalidArgument);
+  // 100 tetrahedra keep their 400 faces in any base (the edge collapse keeps each component): at 1 level
+  // (1,600 faces) a limit of 1,000 cannot be met, and the message says why.
+  TriangleMesh tetras;
+  const TriangleMesh tetra = test::tetrahedron();
+  for (int i = 0; i < 100; ++i) {
+    const Index offset = tetras.num_vertices();
+    for (const Vec3& p : tetra.positions) tetras.positions.push_back(p + Vec3(3.0 * i, 0, 0));
+    for (const Triangle& f : tetra.triangles) tetras.triangles.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
+  }
+  try {
+    remesh(tetras, {.levels = 1, .max_faces = 1000});
+    ADD_FAILURE() << "no error";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("400 faces"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(remesh(tetras, {.levels = 1, .max_faces = 1600}).mesh.num_faces(), 1600u);
+}

@@ -12,16 +12,24 @@
 
 namespace rugosa {
 
+/// The largest RemeshOptions::max_faces: what hierarchy recovery handles, with room to spare (2^29 faces).
+inline constexpr std::size_t kMaxRemeshFaces = std::size_t{1} << 29;
+
 /// Options of remesh().
 struct RemeshOptions {
   int levels = 4;              ///< rounds of 1-to-4 subdivision over the base mesh (1..8)
   std::size_t base_faces = 0;  ///< faces of the base mesh; 0: automatic (see max_hausdorff_percent)
-  /// With the automatic base size: the base starts at the input's faces / 16 (at least 64), and while the
-  /// two-sided Hausdorff distance exceeds this (in % of the bounding-box diagonal) the base doubles and the
-  /// remeshing starts again, at most max_attempts times, up to a quarter of the input's faces and while the output
-  /// stays within 8M faces. 0: one attempt.
+  /// With the automatic base size: the base starts at the input's faces / 16 (at least 64; less where max_faces
+  /// needs it), and while the two-sided Hausdorff distance exceeds this (in % of the bounding-box diagonal) the
+  /// base doubles and the remeshing starts again, at most max_attempts times, up to a quarter of the input's faces
+  /// and while the output fits max_faces. 0: one attempt.
   double max_hausdorff_percent = 0.5;
   int max_attempts = 4;
+  /// The most faces the output may have (1 to kMaxRemeshFaces): the automatic base is sized to fit it (a large
+  /// scan gets a base of max_faces / 4^levels / 1.25 faces, not its faces / 16), and a base_faces that cannot fit
+  /// it is refused, as is a base the decimation cannot bring within it (many tiny components), before any
+  /// subdivision. Default: 2^23 (8,388,608).
+  std::size_t max_faces = std::size_t{1} << 23;
   /// Measure RemeshResult::quality (sampling both surfaces: about a third of the time on large outputs). Without
   /// it the quality stays zero and the automatic base makes one attempt.
   bool measure_quality = true;
@@ -30,8 +38,8 @@ struct RemeshOptions {
   bool check_manifold = true;
   /// Rounds of unfolding (with measure_quality): while faces are flipped, the input is kept as it is (not
   /// decimated) around the base faces they descend from, and the remeshing starts again with the kept faces on
-  /// top of the base size; kept regions grow from round to round, and the rounds stop when none grows (or the
-  /// output would pass 8M faces). The result with the fewest flipped faces, within max_hausdorff_percent or at
+  /// top of the base size (within max_faces: the rest is decimated further, while the kept faces are at most half
+  /// the base); kept regions grow from round to round, and the rounds stop when none grows. The result with the fewest flipped faces, within max_hausdorff_percent or at
   /// most 1.2 times the distance before the rounds, is kept (RemeshResult::unfolded). Each round costs about one
   /// remeshing, and only when faces are flipped. 0: none.
   int unfold_rounds = 8;
@@ -75,7 +83,8 @@ struct RemeshResult {
 /// loops are kept. With the automatic base size, a base too coarse for the input's thin parts is doubled until the
 /// Hausdorff distance meets RemeshOptions::max_hausdorff_percent (the best attempt is returned); then, while faces
 /// are flipped, RemeshOptions::unfold_rounds keep the input's own faces in the base where they are.
-/// \throw MeshError for a non-manifold or empty mesh; InvalidArgument for bad options.
+/// \throw MeshError for a non-manifold or empty mesh; InvalidArgument for bad options, and for an output that would
+/// pass RemeshOptions::max_faces.
 RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options = {});
 
 /// The quality of `output` as a remeshing of `input` (see RemeshQuality).
