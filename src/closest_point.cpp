@@ -21,8 +21,17 @@ Vec3 closest_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
   return a + std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) * ab;
 }
 
+// A triangle without area is its three edges.
+Vec3 closest_on_edges(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  std::array<Vec3, 3> q{closest_on_segment(p, a, b), closest_on_segment(p, b, c), closest_on_segment(p, c, a)};
+  auto nearer = [&](const Vec3& x, const Vec3& y) { return (x - p).squaredNorm() < (y - p).squaredNorm(); };
+  return *std::min_element(q.begin(), q.end(), nearer);
+}
+
 }  // namespace
 
+// In an edge region the denominator is the edge's squared length: zero when two corners coincide, and then the
+// triangle has no area.
 Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
@@ -31,20 +40,21 @@ Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3
   const double d3 = ab.dot(bp), d4 = ac.dot(bp);
   if (d3 >= 0 && d4 <= d3) return b;
   const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0)
+    return d1 - d3 > 0 ? Vec3(a + (d1 / (d1 - d3)) * ab) : closest_on_edges(p, a, b, c);
   const Vec3 cp = p - c;
   const double d5 = ab.dot(cp), d6 = ac.dot(cp);
   if (d6 >= 0 && d5 <= d6) return c;
   const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0)
+    return d2 - d6 > 0 ? Vec3(a + (d2 / (d2 - d6)) * ac) : closest_on_edges(p, a, b, c);
   const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
-  const double sum = va + vb + vc;
-  if (!(sum > 0)) {  // no area: the nearest of the three edges
-    std::array<Vec3, 3> q{closest_on_segment(p, a, b), closest_on_segment(p, b, c), closest_on_segment(p, c, a)};
-    auto nearer = [&](const Vec3& x, const Vec3& y) { return (x - p).squaredNorm() < (y - p).squaredNorm(); };
-    return *std::min_element(q.begin(), q.end(), nearer);
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) {
+    const double bc2 = (d4 - d3) + (d5 - d6);
+    return bc2 > 0 ? Vec3(b + ((d4 - d3) / bc2) * (c - b)) : closest_on_edges(p, a, b, c);
   }
+  const double sum = va + vb + vc;
+  if (!(sum > 0)) return closest_on_edges(p, a, b, c);  // no area
   return a + ab * (vb / sum) + ac * (vc / sum);
 }
 

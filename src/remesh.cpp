@@ -337,10 +337,13 @@ RemeshResult refine_base(const TriangleMesh& input, const Surface& surface, Base
   return r;
 }
 
+// The most base faces whose output fits options.max_faces.
+std::size_t largest_base(const RemeshOptions& options) { return options.max_faces >> (2 * options.levels); }
+
 // The largest base size to ask for that keeps the output within options.max_faces, with room for the base
 // repair's splits (at most a quarter more faces).
 std::size_t fitting_base(const RemeshOptions& options) {
-  return std::max<std::size_t>(1, (options.max_faces >> (2 * options.levels)) * 4 / 5);
+  return std::max<std::size_t>(1, largest_base(options) * 4 / 5);
 }
 
 // One remeshing over a base mesh of about `base_faces` faces (the input kept where `keep` says).
@@ -351,11 +354,12 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
                          const std::vector<std::uint8_t>& keep = {}, bool too_large_ok = false) {
   if (options.progress) options.progress(0);
   Base base = make_base(input, surface, base_faces, options.levels, keep);
-  if (base.mesh.num_faces() > (options.max_faces >> (2 * options.levels))) {
+  if (base.mesh.num_faces() > largest_base(options)) {
     if (too_large_ok) return {};
     throw InvalidArgument(fmt::format(
-        "a base mesh of {} faces at {} levels would give {} faces, more than the limit of {} (max_faces): the "
-        "input's components need that many base faces; ask for fewer levels or a higher limit",
+        "the base mesh came out with {} faces (the decimation keeps every component, and the repair of folding "
+        "faces may split some), which at {} levels would give {} faces, more than the limit of {} (max_faces): "
+        "ask for fewer levels or a higher limit",
         base.mesh.num_faces(), options.levels, std::size_t{base.mesh.num_faces()} << (2 * options.levels),
         options.max_faces));
   }
@@ -470,7 +474,7 @@ RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
   if (options.max_faces < 1 || options.max_faces > kMaxRemeshFaces)
     throw InvalidArgument(fmt::format("the remeshing's face limit must be 1 to {}, not {}", kMaxRemeshFaces,
                                       options.max_faces));
-  if (options.base_faces > (options.max_faces >> (2 * options.levels)))
+  if (options.base_faces > largest_base(options))
     throw InvalidArgument(fmt::format("a base mesh of {} faces at {} levels would give more than the limit of {} "
                                       "faces (max_faces): ask for fewer base faces or levels, or a higher limit",
                                       options.base_faces, options.levels, options.max_faces));

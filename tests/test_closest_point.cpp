@@ -5,6 +5,7 @@
 
 #include <rugosa/examples.hpp>
 
+#include <array>
 #include <gtest/gtest.h>
 #include <limits>
 #include <random>
@@ -23,6 +24,12 @@ TEST(ClosestOnTriangle, EachRegion) {
   EXPECT_TRUE(closest_on_triangle(Vec3(2, 2, 0), a, b, c).isApprox(Vec3(1, 1, 0), 1e-15));
   // No area: three points on a line; the nearest point of the segment.
   EXPECT_TRUE(closest_on_triangle(Vec3(1, 1, 0), a, b, Vec3(1, 0, 0)).isApprox(Vec3(1, 0, 0), 1e-15));
+  // No area with two corners at one place (each pair in turn): the segment, never NaN (0 / 0 in an edge region).
+  const Vec3 p(1, 1, 0);
+  for (const auto& [x, y, z] : {std::array<Vec3, 3>{a, a, b}, std::array<Vec3, 3>{a, b, a}, std::array<Vec3, 3>{b, a, a},
+                                std::array<Vec3, 3>{a, b, b}})
+    EXPECT_TRUE(closest_on_triangle(p, x, y, z).isApprox(Vec3(1, 0, 0), 1e-15)) << closest_on_triangle(p, x, y, z);
+  EXPECT_EQ(closest_on_triangle(p, b, b, b), b);
 }
 
 TEST(ClosestPointTree, MatchesBruteForceWithAndWithoutHints) {

@@ -39,9 +39,9 @@ struct RemeshOptions {
   /// Rounds of unfolding (with measure_quality): while faces are flipped, the input is kept as it is (not
   /// decimated) around the base faces they descend from, and the remeshing starts again with the kept faces on
   /// top of the base size (within max_faces: the rest is decimated further, while the kept faces are at most half
-  /// the base); kept regions grow from round to round, and the rounds stop when none grows. The result with the fewest flipped faces, within max_hausdorff_percent or at
-  /// most 1.2 times the distance before the rounds, is kept (RemeshResult::unfolded). Each round costs about one
-  /// remeshing, and only when faces are flipped. 0: none.
+  /// the base); kept regions grow from round to round, and the rounds stop when none grows. The result with the
+  /// fewest flipped faces, within max_hausdorff_percent or at most 1.2 times the distance before the rounds, is
+  /// kept (RemeshResult::unfolded). Each round costs about one remeshing, and only when faces are flipped. 0: none.
   int unfold_rounds = 8;
   /// Called with the fraction done of the current attempt, from 0 to 1 (for a progress bar); may be empty.
   std::function<void(double)> progress;
