@@ -398,9 +398,8 @@ std::vector<std::uint8_t> vertices_near(const TriangleMesh& input, const Surface
 }
 
 // While faces are flipped: the input is kept (not decimated) around the base faces they descend from, within
-// each one's circumradius of its centroid, and the remeshing starts again, the kept faces on top of the base
-// size. An input
-// face passes the fold test at any depth (its descendants' centroids at midpoints lie on it), and the descendants
+// each one's circumradius of its centroid and of its corners, and the remeshing starts again, the kept faces on
+// top of the base size. An input face passes the fold test at any depth (its descendants' centroids at midpoints lie on it), and the descendants
 // of kept base faces are checked down to the finest level (refine_level()), so none of them is left folding; what
 // can still fold lies around the kept regions, which grow from round to round. A round that keeps no new vertex
 // is the last; the result with the fewest flipped faces is kept.
@@ -423,6 +422,15 @@ void unfold(const TriangleMesh& input, const Surface& surface, std::size_t base_
       const Vec3 c = (x[t[0]] + x[t[1]] + x[t[2]]) / 3.0;
       centres.push_back(c);
       radii.push_back(std::max({(x[t[0]] - c).norm(), (x[t[1]] - c).norm(), (x[t[2]] - c).norm()}));
+    }
+    // And around each of its corners, as far: a base face over a thin part can have its centroid nearest to the
+    // part's other side, where the kept input never reaches the face; its corners were moved onto the input.
+    for (std::size_t i = 0, n = parents.size(); i < n; ++i) {
+      const double radius = radii[i];
+      for (Index v : latest->base.triangles[parents[i]]) {
+        centres.push_back(latest->base.positions[v]);
+        radii.push_back(radius);
+      }
     }
     // Where the input is kept there already (what folds is then around it), twice and four times as far.
     bool grew = false;
