@@ -399,10 +399,10 @@ std::vector<std::uint8_t> vertices_near(const TriangleMesh& input, const Surface
 
 // While faces are flipped: the input is kept (not decimated) around the base faces they descend from, within
 // each one's circumradius of its centroid and of its corners, and the remeshing starts again, the kept faces on
-// top of the base size. An input face passes the fold test at any depth (its descendants' centroids at midpoints lie on it), and the descendants
-// of kept base faces are checked down to the finest level (refine_level()), so none of them is left folding; what
-// can still fold lies around the kept regions, which grow from round to round. A round that keeps no new vertex
-// is the last; the result with the fewest flipped faces is kept.
+// top of the base size. An input face passes the fold test at any depth (its descendants' centroids at midpoints
+// lie on it), and the descendants of kept base faces are checked down to the finest level (refine_level()), so
+// none of them is left folding; what can still fold lies around the kept regions, which grow from round to
+// round. A round that keeps no new vertex is the last; the result with the fewest flipped faces is kept.
 void unfold(const TriangleMesh& input, const Surface& surface, std::size_t base_faces, const RemeshOptions& options,
             RemeshResult& r, std::vector<Index> last) {
   std::vector<std::uint8_t> keep(input.num_vertices(), 0);
