@@ -194,10 +194,29 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
 }
 
 double mean_half_edge_length(const TriangleMesh& mesh) {
-  double sum = 0;
-  for (const Triangle& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) sum += (mesh.positions[t[k]] - mesh.positions[t[(k + 1) % 3]]).norm();
-  return mesh.num_faces() ? sum / (3.0 * mesh.num_faces()) : 0.0;
+  // Each half of the faces (one per thread) in four running sums, added at the end in a fixed order: the
+  // additions do not wait on one another, and the result does not depend on whether the threads run. The
+  // corners of a block of faces are fetched before its arithmetic (in a file's order they lie far apart).
+  const std::size_t nf = mesh.num_faces();
+  if (nf == 0) return 0.0;
+  std::array<double, 2> half{};
+  detail::run_two_parts(nf >= kMinParallel, [&](int part) {
+    const std::size_t first = part == 0 ? 0 : nf / 2, last = part == 0 ? nf / 2 : nf;
+    constexpr std::size_t kBlock = 256;
+    std::array<double, 4> sum{};
+    for (std::size_t begin = first; begin < last; begin += kBlock) {
+      const std::size_t end = std::min(begin + kBlock, last);
+      for (std::size_t f = begin; f < end; ++f)
+        for (Index v : mesh.triangles[f]) __builtin_prefetch(&mesh.positions[v]);
+      for (std::size_t f = begin; f < end; ++f) {
+        const Triangle& t = mesh.triangles[f];
+        const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
+        sum[f % 4] += ((b - a).norm() + (c - b).norm()) + (a - c).norm();
+      }
+    }
+    half[part] = (sum[0] + sum[1]) + (sum[2] + sum[3]);
+  });
+  return (half[0] + half[1]) / (3.0 * static_cast<double>(nf));
 }
 
 std::vector<double> edge_to_vertex_mean(const MeshTopology& topo, std::span<const double> values) {

@@ -8,14 +8,13 @@
 //   C. Roudet, F. Dupont & A. Baskurt, SPIE VCIP 2007, sections 3.3.2-3.3.3 (roughness instead of curvature);
 //   D. Arthur & S. Vassilvitskii, "k-means++: the advantages of careful seeding", SODA 2007.
 
-#include "parallel.hpp"
-
 #include <rugosa/errors.hpp>
 #include <rugosa/segmentation.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <memory>
 #include <numeric>
 #include <queue>
 #include <unordered_map>
@@ -59,23 +58,106 @@ void recompute(const Features& f, const std::vector<int>& label, std::vector<std
       for (int k = 0; k < f.dimension; ++k) centroids[c][k] = sum[c][k] / static_cast<double>(count[c]);
 }
 
+// Lloyd's iterations until no label changes. Each pass assigns the vertices and sums them per cluster at once
+// (the sums in vertex order, as recompute() makes them): one pass over the features per iteration, not two.
 int lloyd(const Features& f, std::vector<int>& label, std::vector<std::vector<double>>& centroids, int max_iterations) {
+  const std::size_t K = centroids.size(), dim = static_cast<std::size_t>(f.dimension);
+  std::vector<double> flat(K * dim), sum(K * dim);  // the centroids side by side, and the new sums
+  std::vector<std::size_t> count(K);
   int it = 0;
   for (; it < max_iterations; ++it) {
+    for (std::size_t c = 0; c < K; ++c)
+      std::copy(centroids[c].begin(), centroids[c].end(), flat.begin() + c * dim);
+    std::fill(sum.begin(), sum.end(), 0.0);
+    std::fill(count.begin(), count.end(), 0);
     bool changed = false;
-    for (Index v = 0; v < f.size(); ++v) {
-      const int c = nearest(f.row(v), centroids);
-      if (c != label[v]) label[v] = c, changed = true;
+    const double* x = f.values.data();
+    for (Index v = 0; v < f.size(); ++v, x += dim) {
+      int best = 0;  // nearest(): the first of the closest centroids
+      double bd = INFINITY;
+      for (std::size_t c = 0; c < K; ++c) {
+        double d = 0;
+        for (std::size_t k = 0; k < dim; ++k) d += (x[k] - flat[c * dim + k]) * (x[k] - flat[c * dim + k]);
+        if (d < bd) bd = d, best = static_cast<int>(c);
+      }
+      if (best != label[v]) label[v] = best, changed = true;
+      ++count[best];
+      for (std::size_t k = 0; k < dim; ++k) sum[best * dim + k] += x[k];
     }
-    recompute(f, label, centroids);
+    for (std::size_t c = 0; c < K; ++c)
+      if (count[c] > 0)
+        for (std::size_t k = 0; k < dim; ++k)
+          centroids[c][k] = sum[c * dim + k] / static_cast<double>(count[c]);
     if (!changed) break;
   }
   return it;
 }
 
-// The rows of f in lexicographic order (equal rows in any order). Linear time, about: a counting sort on the first
-// feature, cut into about n / 4 equal intervals (an order-preserving key), then a comparison sort within each
-// interval. A first feature that is not finite everywhere gets the comparison sort alone.
+// A row's first two features (the second 0 for one feature) and its index: what sorting rows by value reads.
+struct RowKey {
+  double first, second;
+  Index row;
+};
+
+// Sorts keys[0, m) by (first, second), then by `rest` (the whole rows) where both tie. Linear time, about: a
+// counting sort into about m / 4 equal intervals of the first feature (of the second where all first features
+// are equal), then the same within each interval that holds more than a few keys, down to intervals of equal
+// keys. The intervals adapt to skewed values (most keys in a few intervals), where one level of intervals
+// left large comparison sorts. `tmp` has room for m keys. A level that does not split its keys enough (every
+// key but a few in one interval, deep down) ends in a comparison sort: never worse than m log m.
+template <typename Rest>
+void sort_row_keys(RowKey* keys, std::size_t m, RowKey* tmp, bool more, Rest rest, int depth = 0) {
+  auto key_less = [&](const RowKey& a, const RowKey& b) {
+    if (a.first != b.first) return a.first < b.first;
+    if (a.second != b.second) return a.second < b.second;
+    return more && rest(a.row, b.row);
+  };
+  if (m < 2) return;
+  if (m <= 32 || depth > 24) {
+    std::sort(keys, keys + m, key_less);
+    return;
+  }
+  double lo = keys[0].first, hi = lo, lo2 = keys[0].second, hi2 = lo2;
+  for (std::size_t i = 1; i < m; ++i) {
+    lo = std::min(lo, keys[i].first), hi = std::max(hi, keys[i].first);
+    lo2 = std::min(lo2, keys[i].second), hi2 = std::max(hi2, keys[i].second);
+  }
+  const bool by_first = hi > lo;
+  if (!by_first && !(hi2 > lo2)) {  // all keys equal
+    if (more) std::sort(keys, keys + m, key_less);
+    return;
+  }
+  const double low = by_first ? lo : lo2;
+  const std::size_t buckets = m / 4 + 1;
+  const double scale = static_cast<double>(buckets) / (by_first ? hi - lo : hi2 - lo2);
+  if (!std::isfinite(scale)) {
+    std::sort(keys, keys + m, key_less);
+    return;
+  }
+  // (x - low) * scale does not decrease with x (both roundings are monotone), so neither does the bucket.
+  auto bucket = [&](const RowKey& k) {
+    return std::min<std::size_t>(buckets - 1,
+                                 static_cast<std::size_t>(((by_first ? k.first : k.second) - low) * scale));
+  };
+  std::vector<std::uint32_t> start(buckets + 1, 0);
+  for (std::size_t i = 0; i < m; ++i) ++start[bucket(keys[i]) + 1];
+  std::size_t largest = 0;
+  for (std::size_t b = 0; b < buckets; ++b)
+    largest = std::max<std::size_t>(largest, start[b + 1]), start[b + 1] += start[b];
+  if (largest > m - m / 8 && depth > 2) {  // barely split: no faster than a comparison sort from here
+    std::sort(keys, keys + m, key_less);
+    return;
+  }
+  std::vector<std::uint32_t> cursor(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < m; ++i) tmp[cursor[bucket(keys[i])]++] = keys[i];
+  std::copy(tmp, tmp + m, keys);
+  for (std::size_t b = 0; b < buckets; ++b)
+    sort_row_keys(keys + start[b], start[b + 1] - start[b], tmp + start[b], more, rest, depth + 1);
+}
+
+// The rows of f in lexicographic order (equal rows in any order): their keys bucketed by sort_row_keys(),
+// which reads a row at random only where first two features tie. A first feature that is not finite
+// everywhere gets a comparison sort of the rows.
 std::vector<Index> rows_in_order(const Features& f) {
   const Index n = f.size();
   auto less = [&](Index a, Index b) {
@@ -83,35 +165,21 @@ std::vector<Index> rows_in_order(const Features& f) {
     return std::lexicographical_compare(ra.begin(), ra.end(), rb.begin(), rb.end());
   };
   std::vector<Index> order(n);
-  double lo = INFINITY, hi = -INFINITY;
-  bool finite = true;
-  for (Index i = 0; i < n; ++i) {
-    const double x = f.row(i)[0];
-    finite = finite && std::isfinite(x);
-    lo = std::min(lo, x);
-    hi = std::max(hi, x);
-  }
-  const std::size_t buckets = std::size_t{n} / 4 + 1;
-  const double scale = static_cast<double>(buckets) / (hi - lo);
-  if (!finite || !(hi > lo) || !std::isfinite(scale) || n < 64) {
+  const bool finite =
+      std::all_of(f.values.begin(), f.values.end(), [](double x) { return std::isfinite(x); });
+  if (!finite || n < 64) {
     std::iota(order.begin(), order.end(), Index{0});
     std::sort(order.begin(), order.end(), less);
     return order;
   }
-  // (x - lo) * scale does not decrease with x (both roundings are monotone), so neither does the bucket.
-  auto bucket = [&](Index i) {
-    return std::min<std::size_t>(buckets - 1, static_cast<std::size_t>((f.row(i)[0] - lo) * scale));
-  };
-  detail::counting_sort(n, buckets, n >= (Index{1} << 16), bucket, [&](std::size_t i, Index slot) {
-    order[slot] = static_cast<Index>(i);
-  });
-  for (std::size_t first = 0; first < n;) {
-    const std::size_t b = bucket(order[first]);
-    std::size_t last = first + 1;
-    while (last < n && bucket(order[last]) == b) ++last;
-    if (last - first > 1) std::sort(order.begin() + first, order.begin() + last, less);
-    first = last;
+  const auto keys = std::make_unique_for_overwrite<RowKey[]>(n),
+             tmp = std::make_unique_for_overwrite<RowKey[]>(n);
+  for (Index i = 0; i < n; ++i) {
+    const double* x = f.values.data() + std::size_t{i} * f.dimension;
+    keys[i] = {x[0], f.dimension > 1 ? x[1] : 0.0, i};
   }
+  sort_row_keys(keys.get(), n, tmp.get(), f.dimension > 2, less);
+  for (Index i = 0; i < n; ++i) order[i] = keys[i].row;
   return order;
 }
 
@@ -229,9 +297,30 @@ Regions grow_regions(const TriangleMesh& mesh, const MeshTopology& topo, std::sp
       }
     }
   };
-  // Seeds: connected sets of pure faces of one cluster.
-  for (Index s = 0; s < nf; ++s)
-    if (pure[s] >= 0 && r.face_region[s] < 0) flood(s, [&](Index g) { return pure[g] == pure[s]; });
+  // Seeds: connected sets of pure faces of one cluster, found by union-find in one pass over the edges (a
+  // walk from face to face jumps across the arrays). Each set's root is its first face, so that the regions
+  // are numbered by first face.
+  std::vector<Index> parent(nf);
+  std::iota(parent.begin(), parent.end(), Index{0});
+  auto find = [&](Index x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];  // path halving
+    return x;
+  };
+  auto join = [&](Index a, Index b) {
+    if (pure[a] < 0 || pure[a] != pure[b]) return;
+    a = find(a), b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  };
+  for (Index e = 0; e < topo.num_edges(); ++e)
+    if (topo.edge_faces[e][1] != kInvalidIndex) join(topo.edge_faces[e][0], topo.edge_faces[e][1]);
+  for (const auto& [e, f] : topo.extra_edge_faces)
+    join(topo.edge_faces[e][0], f);  // as neighbor_face() links them
+  for (Index f = 0; f < nf; ++f) {
+    if (pure[f] < 0) continue;
+    const Index root = find(f);
+    add(f, root == f ? new_region() : r.face_region[root]);
+  }
+  std::vector<Index>().swap(parent);
   // Mixed faces, one frontier at a time, against the regions as they were when the frontier started.
   std::vector<Index> wave;
   for (Index f = 0; f < nf; ++f)

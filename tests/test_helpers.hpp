@@ -36,6 +36,20 @@ inline TriangleMesh square() {
   return m;
 }
 
+// An n x n grid of unit squares in the plane z = 0, each cut along a diagonal: V (n+1)^2, F 2 n^2.
+inline TriangleMesh grid(int n) {
+  TriangleMesh m;
+  for (int y = 0; y <= n; ++y)
+    for (int x = 0; x <= n; ++x) m.positions.emplace_back(x, y, 0.0);
+  auto at = [n](int x, int y) { return static_cast<Index>(y * (n + 1) + x); };
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      m.triangles.push_back({at(x, y), at(x + 1, y), at(x + 1, y + 1)});
+      m.triangles.push_back({at(x, y), at(x + 1, y + 1), at(x, y + 1)});
+    }
+  return m;
+}
+
 // A mesh as a set of faces, each a rotation-normalised triple of positions: equal for equal meshes in any order.
 inline std::vector<std::array<std::array<double, 3>, 3>> face_set(const TriangleMesh& m) {
   std::vector<std::array<std::array<double, 3>, 3>> faces;

@@ -291,6 +291,16 @@ TEST(Roughness, WaveletEdgeMeasuresGiveTheBitsOfTheirScalarArithmetic) {
   }
 }
 
+TEST(Roughness, MeanHalfEdgeLengthOfAGrid) {
+  // n x n unit squares cut along a diagonal: each face has two edges of length 1 and one of sqrt(2). From 130
+  // squares a side (33,800 faces) the sum runs on two threads.
+  for (int n : {1, 3, 130}) {
+    const TriangleMesh m = test::grid(n);
+    EXPECT_NEAR(mean_half_edge_length(m), (2.0 + std::sqrt(2.0)) / 3.0, 1e-13) << n;
+  }
+  EXPECT_EQ(mean_half_edge_length(TriangleMesh{}), 0.0);
+}
+
 TEST(Roughness, VertexMeansOfSeveralListsEqualOneAtATime) {
   // edge_to_vertex_means() scatters edge values to both ends in edge order; each vertex must get exactly (to the
   // bit) the mean over its vertex_edges list, for one to five lists (its two threads take the lists by pairs).

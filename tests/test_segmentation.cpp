@@ -103,6 +103,47 @@ TEST(KMeans, SeedingDoesNotDependOnTheRowOrder) {
   }
 }
 
+TEST(KMeans, SkewedAndTiedValuesDoNotDependOnTheRowOrder) {
+  // Values the seeding's sort must split level after level: most rows within a tiny interval next to a few
+  // far ones (geometric steps, so that each level of intervals splits off little), many exact ties of the
+  // first two features with a third that differs, and rows equal everywhere.
+  std::vector<std::vector<double>> rows;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < 4000; ++i) {
+    std::vector<double> r;
+    switch (i % 4) {
+      case 0:
+        r = {1e-9 * u(rng), u(rng), 0.0};
+        break;
+      case 1:
+        r = {std::ldexp(1.0, -(i % 60)), 0.5, u(rng)};
+        break;
+      case 2:
+        r = {0.125, 0.25, std::floor(4 * u(rng))};
+        break;
+      default:
+        r = {0.75, 0.75, 0.75};
+        break;
+    }
+    rows.push_back(r);
+  }
+  std::vector<std::size_t> perm(rows.size());
+  std::iota(perm.begin(), perm.end(), std::size_t{0});
+  std::shuffle(perm.begin(), perm.end(), rng);
+  std::vector<std::vector<double>> shuffled;
+  for (std::size_t i : perm) shuffled.push_back(rows[i]);
+  for (int clusters : {2, 3, 5}) {
+    const KMeansOptions o{.clusters = clusters, .seed = 4, .merge_distance = 0, .min_fraction = 0};
+    const Clustering a = kmeans(features_of(rows), o), b = kmeans(features_of(shuffled), o);
+    ASSERT_EQ(a.count, b.count) << clusters;
+    for (std::size_t i = 0; i < perm.size(); ++i)
+      ASSERT_EQ(b.label[i], a.label[perm[i]]) << clusters << " " << i;
+    for (int c = 0; c < a.count; ++c)
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(a.centroid[c][k], b.centroid[c][k], 1e-12);
+  }
+}
+
 TEST(RegionGrowing, EveryFaceLabelledAndRegionsConnected) {
   TriangleMesh m = test::tetrahedron();
   for (int i = 0; i < 3; ++i) m = subdivide_midpoint(m);
@@ -122,6 +163,53 @@ TEST(RegionGrowing, EveryFaceLabelledAndRegionsConnected) {
   // One cluster only: one region.
   const std::vector<int> one(m.num_vertices(), 0);
   EXPECT_EQ(grow_regions(m, t, one, f).count, 1);
+}
+
+TEST(RegionGrowing, StripesOfOneClusterAreSeparateRegionsNumberedByFirstFace) {
+  // Columns of vertices in bands of four, the bands' clusters 0, 1, 0, 1, 0: five stripes of seed faces (two
+  // of them of cluster 1), each its own region though three share a cluster; the faces between bands are
+  // mixed.
+  const TriangleMesh m = test::grid(19);
+  const MeshTopology t = build_topology(m);
+  std::vector<int> cluster(m.num_vertices());
+  Features f;
+  f.dimension = 1;
+  for (Index v = 0; v < m.num_vertices(); ++v) {
+    cluster[v] = static_cast<int>(m.positions[v].x()) / 4 % 2;
+    f.values.push_back(cluster[v]);
+  }
+  const Regions r = grow_regions(m, t, cluster, f);
+  EXPECT_EQ(r.count, 5);
+  EXPECT_TRUE(regions_connected(m, r));
+  int next = 0;  // numbered by first face: each new label is the next number
+  for (int l : r.face_region) {
+    ASSERT_LE(l, next);
+    if (l == next) ++next;
+  }
+  EXPECT_EQ(next, 5);
+  // Faces in another order: the same partition.
+  TriangleMesh reversed = m;
+  std::reverse(reversed.triangles.begin(), reversed.triangles.end());
+  const Regions b = grow_regions(reversed, build_topology(reversed), cluster, f);
+  ASSERT_EQ(b.count, r.count);
+  std::vector<int> reversed_back(b.face_region.rbegin(), b.face_region.rend());
+  EXPECT_DOUBLE_EQ(rand_index(r.face_region, reversed_back), 1.0);
+}
+
+TEST(RegionGrowing, AThirdFaceOnAnEdgeJoinsTheRegionOfTheEdgesFirstFace) {
+  // Two triangles on edge 0-1, then a third one on the same edge: all seed faces of one cluster, one region.
+  TriangleMesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
+  m.triangles = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};
+  const MeshTopology t = build_topology(m);
+  ASSERT_EQ(t.extra_edge_faces.size(), 1u);
+  Features f;
+  f.dimension = 1;
+  f.values.assign(m.num_vertices(), 0.0);
+  const std::vector<int> one(m.num_vertices(), 0);
+  const Regions r = grow_regions(m, t, one, f);
+  EXPECT_EQ(r.count, 1);
+  EXPECT_EQ(r.face_region, (std::vector<int>{0, 0, 0}));
 }
 
 // A tetrahedron subdivided three times (256 faces), every face its own region, one feature: coordinate `axis`.

@@ -112,7 +112,8 @@ std::vector<double> smoothing_difference(const TriangleMesh& mesh, const MeshTop
 std::vector<Vec3> vertex_normals(const TriangleMesh& mesh);
 
 /// Mean length of the faces' edges, each face counting its three (an interior edge counts twice, a boundary
-/// edge once): the mean edge length of a closed mesh, in one pass without adjacency.
+/// edge once): the mean edge length of a closed mesh, in one pass without adjacency (two threads for large
+/// meshes; the sum in a fixed order, so the same bits on any machine).
 double mean_half_edge_length(const TriangleMesh& mesh);
 
 /// Options of level_roughness().
