@@ -113,8 +113,9 @@ void run_info(const InfoSettings& s) {
   if (!r.manifold()) {
     fmt::print("  subdivision levels 0 (not a manifold mesh)\n");
   } else if (h.depth() == 0) {
-    fmt::print("  subdivision levels 0: {}\n    not semi-regular: remesh it with a semi-regular remesher first\n",
-               h.stop_reason);
+    fmt::print("  subdivision levels 0: {}\n    not semi-regular: `rugosa remesh {} -o OUT.ply` makes a semi-regular "
+               "copy,\n    `rugosa segment {} --remesh -o DIR` segments one and carries the labels back\n",
+               h.stop_reason, s.mesh, s.mesh);
   } else {
     fmt::print("  subdivision levels {}{}\n", h.depth(), h.stop_reason.empty() ? "" : " (" + h.stop_reason + ")");
     for (int l = 0; l <= h.depth(); ++l)
@@ -167,7 +168,9 @@ void run_coarsen(const CoarsenSettings& s) {
   const MeshFile file = read_mesh(s.input);
   require_manifold(file.mesh, s.input);
   const SubdivisionHierarchy h = recover_hierarchy(file.mesh, {.check_manifold = false});
-  if (h.depth() == 0) throw MeshError(s.input + ": 0 subdivision levels: " + h.stop_reason);
+  if (h.depth() == 0)
+    throw MeshError(s.input + ": 0 subdivision levels: " + h.stop_reason + "; remesh it first (rugosa remesh " + s.input +
+                    " -o OUT.ply)");
   if (s.level > h.depth())
     throw InvalidArgument(fmt::format("{}: --level {} but the mesh has levels 0 to {}", s.input, s.level, h.depth()));
   const TriangleMesh m = level_mesh(h, file.mesh, s.level);

@@ -55,7 +55,7 @@ Input load_semi_regular(const std::string& path, int max_levels) {
   in.hierarchy = recover_hierarchy(in.file.mesh, {.max_levels = max_levels, .check_manifold = false});
   if (in.hierarchy.depth() == 0)
     throw MeshError(path + ": 0 subdivision levels: " + in.hierarchy.stop_reason +
-                    "; remesh it into a semi-regular mesh first");
+                    "; remesh it first (rugosa remesh " + path + " -o OUT.ply)");
   return in;
 }
 

@@ -240,7 +240,8 @@ TEST_F(Cli, InfoReportsSubdivisionLevels) {
   EXPECT_NE(r.out.find("subdivision levels 0: vertices 0 and 1 are adjacent and both irregular (valences 3 and 3)"),
             std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("remesh"), std::string::npos);
+  EXPECT_NE(r.out.find("`rugosa remesh " + tetra.string() + " -o OUT.ply`"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("`rugosa segment " + tetra.string() + " --remesh -o DIR`"), std::string::npos) << r.out;
 }
 
 TEST_F(Cli, CoarsenWritesTheBaseAndRefusesFlatMeshes) {
@@ -259,7 +260,9 @@ TEST_F(Cli, CoarsenWritesTheBaseAndRefusesFlatMeshes) {
   r = run("coarsen \"" + tetra.string() + "\" --level 0 -o \"" + (dir_ / "out" / "y.off").string() + "\"");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "rugosa: error: " + tetra.string() +
-                       ": 0 subdivision levels: vertices 0 and 1 are adjacent and both irregular (valences 3 and 3)\n");
+                       ": 0 subdivision levels: vertices 0 and 1 are adjacent and both irregular (valences 3 and 3); "
+                       "remesh it first (rugosa remesh " +
+                       tetra.string() + " -o OUT.ply)\n");
   EXPECT_FALSE(fs::exists(dir_ / "out" / "x.off"));
   EXPECT_FALSE(fs::exists(dir_ / "out" / "y.off"));
 }
