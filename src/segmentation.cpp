@@ -62,32 +62,23 @@ void recompute(const Features& f, const std::vector<int>& label, std::vector<std
 // (the sums in vertex order, as recompute() makes them): one pass over the features per iteration, not two.
 int lloyd(const Features& f, std::vector<int>& label, std::vector<std::vector<double>>& centroids, int max_iterations) {
   const std::size_t K = centroids.size(), dim = static_cast<std::size_t>(f.dimension);
-  std::vector<double> flat(K * dim), sum(K * dim);  // the centroids side by side, and the new sums
+  std::vector<double> sum(K * dim);
   std::vector<std::size_t> count(K);
   int it = 0;
   for (; it < max_iterations; ++it) {
-    for (std::size_t c = 0; c < K; ++c)
-      std::copy(centroids[c].begin(), centroids[c].end(), flat.begin() + c * dim);
     std::fill(sum.begin(), sum.end(), 0.0);
     std::fill(count.begin(), count.end(), 0);
     bool changed = false;
-    const double* x = f.values.data();
-    for (Index v = 0; v < f.size(); ++v, x += dim) {
-      int best = 0;  // nearest(): the first of the closest centroids
-      double bd = INFINITY;
-      for (std::size_t c = 0; c < K; ++c) {
-        double d = 0;
-        for (std::size_t k = 0; k < dim; ++k) d += (x[k] - flat[c * dim + k]) * (x[k] - flat[c * dim + k]);
-        if (d < bd) bd = d, best = static_cast<int>(c);
-      }
-      if (best != label[v]) label[v] = best, changed = true;
-      ++count[best];
-      for (std::size_t k = 0; k < dim; ++k) sum[best * dim + k] += x[k];
+    for (Index v = 0; v < f.size(); ++v) {
+      const std::span<const double> x = f.row(v);
+      const int c = nearest(x, centroids);
+      if (c != label[v]) label[v] = c, changed = true;
+      ++count[c];
+      for (std::size_t k = 0; k < dim; ++k) sum[c * dim + k] += x[k];
     }
     for (std::size_t c = 0; c < K; ++c)
       if (count[c] > 0)
-        for (std::size_t k = 0; k < dim; ++k)
-          centroids[c][k] = sum[c * dim + k] / static_cast<double>(count[c]);
+        for (std::size_t k = 0; k < dim; ++k) centroids[c][k] = sum[c * dim + k] / static_cast<double>(count[c]);
     if (!changed) break;
   }
   return it;
@@ -156,8 +147,8 @@ void sort_row_keys(RowKey* keys, std::size_t m, RowKey* tmp, bool more, Rest res
 }
 
 // The rows of f in lexicographic order (equal rows in any order): their keys bucketed by sort_row_keys(),
-// which reads a row at random only where first two features tie. A first feature that is not finite
-// everywhere gets a comparison sort of the rows.
+// which reads a row at random only where the first two features tie. Features that are not all finite get a
+// comparison sort of the rows.
 std::vector<Index> rows_in_order(const Features& f) {
   const Index n = f.size();
   auto less = [&](Index a, Index b) {
