@@ -150,17 +150,17 @@ CrowdedEdges pair_half_edges(std::span<const Triangle> tris, Index nv, std::span
 /// boundary): true when no twins run the same way, no two neighbouring faces have the same third vertex (a
 /// duplicate face), and the corners at every vertex form one fan (rotating from one corner reaches all
 /// corners_at[v] of them). from(h) is the vertex half-edge h starts at. With the twins of a mesh that has no
-/// crowded edge and no degenerate face, this is validate()'s manifold test with consistent orientation. Runs on
-/// two threads for large meshes unless `one_thread`. ahead(h) is called a while before twin() or from() read
-/// half-edge h's face: a prefetch of what they read there overlaps the walks' cache misses.
+/// crowded edge and no degenerate face, this is validate()'s manifold test with consistent orientation. Runs
+/// on two threads for large meshes. ahead(h) is called a while before twin() or from() read half-edge h's
+/// face: a prefetch of what they read there overlaps the walks' cache misses.
 template <typename Twin, typename From, typename Ahead>
 bool single_oriented_fans(Index n_half, Index nv, std::span<const Index> corners_at, Twin twin, From from,
-                          Ahead ahead, bool one_thread = false) {
+                          Ahead ahead) {
   constexpr Index kNoTwin = kInvalidIndex;
   const auto opposite = [&](Index h) { return from(prev_half(h)); };  // the face's vertex off half-edge h
   // One corner per vertex starts its walk (any one: the two threads may race to write it).
   std::vector<Index> first_corner(nv, kInvalidIndex);
-  for_two_halves(n_half, one_thread ? n_half + 1 : Index{1} << 18, [&](std::size_t first, std::size_t last) {
+  for_two_halves(n_half, Index{1} << 18, [&](std::size_t first, std::size_t last) {
     for (Index h = static_cast<Index>(first); h < last; ++h)
       std::atomic_ref<Index>(first_corner[from(h)]).store(h, std::memory_order_relaxed);
   });
@@ -177,7 +177,7 @@ bool single_oriented_fans(Index n_half, Index nv, std::span<const Index> corners
     bool forwards = true;
   };
   std::atomic<bool> ok{true};
-  for_two_halves(n_half, one_thread ? n_half + 1 : Index{1} << 18, [&](std::size_t first, std::size_t last) {
+  for_two_halves(n_half, Index{1} << 18, [&](std::size_t first, std::size_t last) {
     std::array<Walk, kWalks> walks;
     Index h0 = static_cast<Index>(first);
     int active = 0;

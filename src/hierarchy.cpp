@@ -136,12 +136,14 @@ struct CoarseStep {
   }
 };
 
-// Walking around a vertex: `half` is a half-edge at the vertex, `leaves` whether it starts there, `flipped` whether
-// its face is oriented against the face the walk started in.
+// Walking around a vertex: `half` is a half-edge at the vertex, `leaves` whether it starts there, `flipped`
+// whether its face is oriented against the face the walk started in, `turned` whether any face it crossed
+// into was oriented against the one before.
 struct Rotation {
   Index half;
   bool leaves;
   bool flipped;
+  bool turned;
 };
 
 // Crosses rotation.half (whose twin is t) into the next face and takes that face's other half-edge at the vertex.
@@ -153,6 +155,7 @@ bool cross(Rotation& r, Index t) {
   r.half = t_leaves ? prev_half(t) : next_half(t);
   r.leaves = !t_leaves;
   r.flipped ^= flip;
+  r.turned |= flip;
   return true;
 }
 
@@ -165,6 +168,7 @@ struct Surroundings {
   std::array<std::uint8_t, 3> left_at; // the step (1 to 3) at which that walk left the mesh; 0: it did not
   std::array<std::uint8_t, 3> slot;    // vertex k's corner in `across`
   std::array<bool, 3> flipped;         // `across` is oriented against the centre face
+  bool turned;                         // some two faces the walks crossed between disagree on orientation
 };
 
 constexpr std::size_t kBatch = 32;
@@ -182,7 +186,7 @@ void survey(const LevelView& L, std::span<const Index> centres, Surroundings* ou
     for (int k = 0; k < 3; ++k) {
       const Index h = 3 * centres[i] + static_cast<Index>(k);
       Surroundings& s = out[i];
-      rot[i][k] = {h, true, false};
+      rot[i][k] = {h, true, false, false};
       s.left_at[k] = 0;
       const Index t = L[centres[i]].twin[k];
       if (!cross(rot[i][k], t)) {
@@ -203,14 +207,17 @@ void survey(const LevelView& L, std::span<const Index> centres, Surroundings* ou
           else if (step == 2)
             __builtin_prefetch(&L[rot[i][k].half / 3]);
         }
-  for (std::size_t i = 0; i < centres.size(); ++i)
+  for (std::size_t i = 0; i < centres.size(); ++i) {
+    out[i].turned = false;
     for (int k = 0; k < 3; ++k) {
       const Rotation& r = rot[i][k];
       out[i].across[k] = r.half / 3;
       __builtin_prefetch(&L[r.half / 3]);  // settle() reads its role: one miss per face, overlapped
       out[i].slot[k] = static_cast<std::uint8_t>(r.leaves ? r.half % 3 : next_half(r.half) % 3);
       out[i].flipped[k] = r.flipped;
+      out[i].turned |= r.turned;
     }
+  }
 }
 
 class Crawler {
@@ -253,14 +260,19 @@ class Crawler {
         reason = explain_failure(f);
         return false;
       }
+      turned_ |= crawl_turned_;
       ++components;
     }
     return true;
   }
 
+  // Whether some successful crawl of run() crossed between two faces that disagree on orientation.
+  bool turned() const { return turned_; }
+
  private:
   bool crawl(Index seed, CoarseStep& out) {
     first_ = static_cast<Index>(out.faces.size());
+    crawl_turned_ = false;
     queue_.clear();
     touched_faces_.clear();
     touched_vertices_.clear();
@@ -291,6 +303,7 @@ class Crawler {
   // across its vertices as centres too.
   bool settle(Index c, const Surroundings& s, CoarseStep& out) {
     assert(fine_[c].role == out.faces.size());
+    crawl_turned_ |= s.turned;
     const Triangle& t = fine_[c].tri;
     for (int k = 0; k < 3; ++k)
       if (!facts_.regular(t[k])) return false;
@@ -384,17 +397,31 @@ class Crawler {
   std::span<const Index> face_at_, vertex_at_;
   std::vector<Index> queue_, touched_faces_, touched_vertices_;
   Index first_ = 0;  // the first coarse face of the current crawl
+  bool crawl_turned_ = false, turned_ = false;
 };
 
+// detail::single_oriented_fans() over the faces of a level (twins from pairing or from a crawl).
+bool single_oriented_fans(LevelView faces, const VertexFacts& facts) {
+  return detail::single_oriented_fans(
+      static_cast<Index>(3 * faces.size()), static_cast<Index>(facts.faces.size()), facts.faces,
+      [&](Index half) { return faces[half / 3].twin[half % 3]; },
+      [&](Index half) { return faces[half / 3].tri[half % 3]; },
+      [&](Index half) { __builtin_prefetch(&faces[half / 3]); });
+}
+
 // The coarsening steps of `finest`, fine to coarse, and why they stopped. `components` is the number of
-// components the first step found (0 if it failed).
-// `finest` is in `order` (see Crawler); the steps are in input face and vertex ids.
-std::vector<CoarseStep> coarsen_all(LevelView finest, const detail::LocalOrder& order, const VertexFacts& facts,
-                                    Index nv, int max_levels, std::string& reason, Index& components) {
+// components the first step found (0 if it failed). `fans_pass`, when given, tells whether the fan walks are
+// known to pass on `finest`: no step crossed between faces of opposite orientation and they pass on the
+// coarsest level (recover_hierarchy_ordered says why); false says nothing. `finest` is in `order` (see
+// Crawler); the steps are in input face and vertex ids.
+std::vector<CoarseStep> coarsen_all(LevelView finest, const detail::LocalOrder& order,
+                                    const VertexFacts& facts, Index nv, int max_levels, std::string& reason,
+                                    Index& components, bool* fans_pass = nullptr) {
   std::vector<CoarseStep> steps;
   std::vector<std::uint8_t> vclass(nv, kUnclassified);
   reason.clear();
   components = 0;
+  bool turned = false;
   LevelView level = finest;
   while (max_levels < 0 || static_cast<int>(steps.size()) < max_levels) {
     CoarseStep step;
@@ -402,15 +429,18 @@ std::vector<CoarseStep> coarsen_all(LevelView finest, const detail::LocalOrder& 
     Index found = 0;
     // The coarse levels come out in crawl order, which does not depend on `order`; their vertices are in its ids.
     const std::span<const Index> face_at = steps.empty() ? order.face_at : std::span<const Index>{};
-    if (!Crawler(level, facts, vclass, face_at, order.vertex_at).run(step, why, found)) {
+    Crawler crawler(level, facts, vclass, face_at, order.vertex_at);
+    if (!crawler.run(step, why, found)) {
       reason = steps.empty() ? why : "the base mesh is not subdivided: " + why;
       break;
     }
+    turned |= crawler.turned();
     if (steps.empty()) components = found;
     std::fill(vclass.begin(), vclass.end(), kUnclassified);
     steps.push_back(std::move(step));
     level = steps.back().faces;  // moving a step keeps its buffers
   }
+  if (fans_pass) *fans_pass = !steps.empty() && !turned && single_oriented_fans(steps.back().faces, facts);
   if (!order.empty() && !steps.empty()) {
     auto& children = steps[0].children;  // the first step's children are input faces
     detail::for_two_halves(children.size(), Index{1} << 14, [&](std::size_t first, std::size_t last) {
@@ -623,31 +653,30 @@ SubdivisionHierarchy detail::recover_hierarchy_ordered(const TriangleMesh& mesh,
   Index components = 0;
   std::vector<CoarseStep> steps;
   bool crawled = false;
-  auto crawl = [&] {
-    steps = coarsen_all(faces, order, facts, nv, options.max_levels, h.stop_reason, components);
-    crawled = true;
-  };
   if (clear && options.check_manifold) {
-    // The fan walks on one thread, the crawl on the other: both only read the faces' vertices and twins (the crawl
-    // writes their roles), and the crawl is memory-safe on any faces with twins. Its result is used only when the
-    // walks pass, or when validate() finds the orientation to be the mesh's only fault (the same faces, the same
-    // crawl).
-    detail::run_two_parts(mesh.num_faces() >= (Index{1} << 16), [&](int part) {
-      if (part == 0) {
-        crawl();
-      } else {
-        clear = detail::single_oriented_fans(
-            3 * mesh.num_faces(), nv, facts.faces, [&](Index half) { return faces[half / 3].twin[half % 3]; },
-            [&](Index half) { return faces[half / 3].tri[half % 3]; },
-            [&](Index half) { __builtin_prefetch(&faces[half / 3]); }, true);
-      }
-    });
+    // The fan walks need not run on the input when they pass on the coarsest level that the crawl reached and
+    // no crawl crossed between faces of opposite orientation. Why: take a step from M^(j+1) to M^j. Each face
+    // of M^(j+1) is a centre or a corner, each vertex odd or even. An inner odd vertex has 6 faces (it is
+    // regular), and the walks of its two centres (two: one would fail twins_agree unless a crossing turned)
+    // through the corners each claimed close a cycle of 6 distinct faces; a boundary one has 3 faces in a
+    // row. The faces at an even vertex A are its corners, one per face of M^j at A (the same count), and two
+    // are neighbours across (A, odd m) exactly when their coarse faces are twins across m's edge: A's fan in
+    // M^(j+1) is its fan in M^j. So one fan of all faces, without a turn, at every vertex of M^j gives the
+    // same at every vertex of M^(j+1), and down to the input. There, neighbours have different third
+    // vertices: a centre's is odd and its corner's even, and two corners with the same one would put four
+    // faces on an edge, which the pairing refused. Otherwise (no level, or a turn) the walks run on the
+    // input; the crawl's result is used only when they pass, or when validate() finds the orientation to be
+    // the mesh's only fault (the same faces, the same crawl).
+    bool fans_pass = false;
+    steps = coarsen_all(faces, order, facts, nv, options.max_levels, h.stop_reason, components, &fans_pass);
+    crawled = true;
+    clear = fans_pass || single_oriented_fans(faces, facts);
   }
   if (!clear) {
     refuse_nonmanifold(mesh);  // returns for a mesh whose only fault is orientation
     if (faces.size() != mesh.num_faces()) faces = input_faces(paired, nv, facts, input_edges);
   }
-  if (!crawled) crawl();
+  if (!crawled) steps = coarsen_all(faces, order, facts, nv, options.max_levels, h.stop_reason, components);
   // Done with the crawl's inputs: their memory (about 40 bytes a face) serves the canonical levels, which would
   // otherwise take fresh pages.
   faces = Faces();

@@ -470,3 +470,37 @@ TEST(Hierarchy, RefusesNonManifoldMeshesWithTheValidationMessage) {
   nan.positions[1].x() = std::nan("");
   EXPECT_EQ(recover_hierarchy(nan).depth(), 6);
 }
+
+// A mesh whose every component coarsens, and which is still not manifold: two subdivided spheres that share
+// one base vertex. Recovery checks the fans on the coarsest level it reaches instead of the input's
+// (hierarchy.cpp says why that suffices), so the shared vertex must be caught there; small (one thread) and
+// large (a local order and two threads).
+TEST(Hierarchy, RefusesSubdividedMeshesThatShareAVertex) {
+  for (int levels : {2, 6}) {
+    const TriangleMesh sphere = make_example(ExampleShape::Sphere, {.levels = levels}).mesh;
+    const Index n = sphere.num_vertices();
+    const Index shared = recover_hierarchy(sphere).vertex_order[0];  // a base vertex
+    TriangleMesh twins = sphere;
+    for (const Vec3& p : sphere.positions) twins.positions.push_back(p + Vec3(3, 0, 0));
+    for (const Triangle& t : sphere.triangles) {
+      Triangle u = t;
+      for (Index& v : u) v = v == shared ? shared : v + n;
+      twins.triangles.push_back(u);
+    }
+    for (const TriangleMesh& m : {twins, shuffled(twins, 5)}) {
+      const SubdivisionHierarchy unchecked = recover_hierarchy(m, {.check_manifold = false});
+      ASSERT_EQ(unchecked.depth(), levels) << unchecked.stop_reason;  // the crawl alone accepts it
+      const ValidationReport r = validate(m);
+      ASSERT_FALSE(r.manifold());
+      try {
+        recover_hierarchy(m);
+        ADD_FAILURE() << "accepted at " << levels << " levels";
+      } catch (const MeshError& e) {
+        EXPECT_EQ(std::string(e.what()), "not a manifold triangle mesh: " + r.first_problem);
+      }
+      // Each level limit stops the crawl at another coarsest level; the check holds on every one.
+      for (int max_levels = 0; max_levels <= levels; ++max_levels)
+        EXPECT_THROW(recover_hierarchy(m, {.max_levels = max_levels}), MeshError) << max_levels;
+    }
+  }
+}

@@ -21,9 +21,10 @@ namespace rugosa {
 /// Options of recover_hierarchy().
 struct HierarchyOptions {
   int max_levels = -1;  ///< stop after this many levels (-1: as many as the mesh has)
-  /// Check that the mesh is manifold (every vertex one fan, no duplicate face). false when the caller has just
-  /// validated it: the check walks every vertex's fan, about a third of recovery's time on a shuffled file.
-  /// Indices out of range, repeated indices and edges with more than two faces are refused either way.
+  /// Check that the mesh is manifold (every vertex one fan, no duplicate face). false when the caller has
+  /// just validated it. On a semi-regular mesh the check walks the fans of the coarsest level found (they
+  /// decide the input's); otherwise every vertex's. Indices out of range, repeated indices and edges with
+  /// more than two faces are refused either way.
   bool check_manifold = true;
 };
 
