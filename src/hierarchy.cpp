@@ -126,8 +126,8 @@ enum : std::uint8_t { kUnclassified = 0, kEven = 1, kOdd = 2 };
 // the finer level (corner at A, at B, at C, centre) and its odd vertices on AB, BC, CA.
 struct CoarseStep {
   Faces faces;
-  std::vector<std::array<Index, 4>> children;
-  std::vector<std::array<Index, 3>> odd;
+  std::vector<std::array<Index, 4>, detail::UninitializedAllocator<std::array<Index, 4>>> children;
+  std::vector<std::array<Index, 3>, detail::UninitializedAllocator<std::array<Index, 3>>> odd;
 
   void truncate(std::size_t n) {
     faces.resize(n);
@@ -236,12 +236,17 @@ class Crawler {
       reason = fmt::format("{} face{} is not a multiple of 4", nf, nf == 1 ? "" : "s");
       return false;
     }
-    out.faces.reserve(nf / 4);
-    out.children.reserve(nf / 4);
-    out.odd.reserve(nf / 4);
+    // Coarse faces are written at their ids and centres queued at theirs (less than a quarter of the faces
+    // each, or the level is not subdivided), then cut to size: no push_back's checks in the crawl's innermost
+    // steps.
+    out.faces.resize(nf / 4);
+    out.children.resize(nf / 4);
+    out.odd.resize(nf / 4);
+    queue_.resize(nf / 4);
+    end_ = 0;
     components = 0;
     std::vector<Index> fine_face;  // face_at's inverse, made when a second seed is needed
-    for (Index i = 0; i < nf && 4 * out.faces.size() < nf; ++i) {
+    for (Index i = 0; i < nf && 4 * end_ < nf; ++i) {
       Index f = i;
       if (!face_at_.empty() && i == 0) {
         f = static_cast<Index>(std::find(face_at_.begin(), face_at_.end(), Index{0}) - face_at_.begin());
@@ -257,12 +262,14 @@ class Crawler {
       for (int k = 0; k < 3 && !found; ++k)
         if (fine_[f].twin[k] != kNoTwin) found = crawl((fine_[f].twin[k] & ~kFlipped) / 3, out);
       if (!found) {
+        out.truncate(end_);
         reason = explain_failure(f);
         return false;
       }
       turned_ |= crawl_turned_;
       ++components;
     }
+    out.truncate(end_);
     return true;
   }
 
@@ -270,24 +277,24 @@ class Crawler {
   bool turned() const { return turned_; }
 
  private:
+  // One component from `seed`: the centre face at place q of the queue makes coarse face first_ + q.
   bool crawl(Index seed, CoarseStep& out) {
-    first_ = static_cast<Index>(out.faces.size());
+    first_ = end_;
     crawl_turned_ = false;
-    queue_.clear();
-    touched_faces_.clear();
+    queued_ = 0;
     touched_vertices_.clear();
     fine_[seed].role = first_;
-    touched_faces_.push_back(seed);
-    queue_.push_back(seed);
+    queue_[queued_++] = seed;
     std::array<Surroundings, kBatch> batch;
-    for (std::size_t qi = 0; qi < queue_.size();) {
-      const std::size_t n = std::min(kBatch, queue_.size() - qi);
+    for (Index qi = 0; qi < queued_;) {
+      const Index n = std::min(static_cast<Index>(kBatch), queued_ - qi);
       survey(fine_, {queue_.data() + qi, n}, batch.data());
-      for (std::size_t i = 0; i < n; ++i)
-        if (!settle(queue_[qi + i], batch[i], out)) return undo(out);
+      for (Index i = 0; i < n; ++i)
+        if (!settle(queue_[qi + i], batch[i], out)) return undo(out, qi + i);
       qi += n;
     }
-    return twins_agree(out) || undo(out);
+    end_ = first_ + queued_;
+    return twins_agree(out) || undo(out, queued_);
   }
 
   bool classify(Index v, std::uint8_t c) {
@@ -302,16 +309,18 @@ class Crawler {
   // Takes centre face c as the centre of coarse face fine_[c].role, its neighbours as its corners, and the faces
   // across its vertices as centres too.
   bool settle(Index c, const Surroundings& s, CoarseStep& out) {
-    assert(fine_[c].role == out.faces.size());
+    const Index id = fine_[c].role;
+    assert(id >= first_ && id < first_ + queued_);
     crawl_turned_ |= s.turned;
     const Triangle& t = fine_[c].tri;
+    claimed_ = 0;
     for (int k = 0; k < 3; ++k)
       if (!facts_.regular(t[k])) return false;
     for (int k = 0; k < 3; ++k) {
       const Index g = s.corner[k];
       if (g == kInvalidIndex || fine_[g].role != kUnvisited) return false;  // a centre face has three corner faces
       fine_[g].role = kCorner;
-      touched_faces_.push_back(g);
+      claimed_corners_[claimed_++] = g;
     }
     const Index A = s.apex[2], B = s.apex[0], C = s.apex[1];
     if (A == B || B == C || C == A) return false;
@@ -329,28 +338,28 @@ class Crawler {
       Index& role = fine_[s.across[k]].role;
       if (role == kCorner) return false;
       if (role == kUnvisited) {
-        role = first_ + static_cast<Index>(queue_.size());
-        queue_.push_back(s.across[k]);
-        touched_faces_.push_back(s.across[k]);
+        if (first_ + queued_ == queue_.size()) return false;  // more coarse faces than a quarter of the faces
+        role = first_ + queued_;
+        queue_[queued_++] = s.across[k];
       }
       twins[k] = (3 * role + s.slot[k]) | (s.flipped[k] ? kFlipped : 0);
     }
     // Coarse half-edge k runs from corner k to k + 1 and holds odd vertex t[k]: its twin is the coarse half-edge
     // of the same odd vertex in the other coarse face.
-    out.faces.push_back({{A, B, C}, twins, kUnvisited});
-    out.children.push_back({s.corner[2], s.corner[0], s.corner[1], c});
-    out.odd.push_back(t);
+    out.faces[id] = {{A, B, C}, twins, kUnvisited};
+    out.children[id] = {s.corner[2], s.corner[0], s.corner[1], c};
+    out.odd[id] = t;
     return true;
   }
 
   // The coarse faces of this crawl pair up on their edges: twins of twins are themselves, on the same two vertices.
   bool twins_agree(const CoarseStep& out) const {
-    const LevelView coarse(const_cast<Face*>(out.faces.data()), out.faces.size());
-    for (Index h = 3 * first_; h < 3 * out.faces.size(); ++h) {
+    const LevelView coarse(const_cast<Face*>(out.faces.data()), end_);
+    for (Index h = 3 * first_; h < 3 * end_; ++h) {
       const Index t = twin_of(coarse, h);
       if (t == kNoTwin) continue;
       const Index u = t & ~kFlipped;
-      if (u < 3 * first_ || u >= 3 * out.faces.size() || twin_of(coarse, u) != (h | (t & kFlipped))) return false;
+      if (u < 3 * first_ || u >= 3 * end_ || twin_of(coarse, u) != (h | (t & kFlipped))) return false;
       const Triangle &p = out.faces[h / 3].tri, &q = out.faces[u / 3].tri;
       const Index a = p[h % 3], b = p[next_half(h) % 3], c = q[u % 3], d = q[next_half(u) % 3];
       if ((t & kFlipped) ? (a != c || b != d) : (a != d || b != c)) return false;
@@ -358,10 +367,16 @@ class Crawler {
     return true;
   }
 
-  bool undo(CoarseStep& out) {
-    for (Index f : touched_faces_) fine_[f].role = kUnvisited;
+  // Takes back what the current crawl marked: the faces of its first `settled` centres (their children), the
+  // centres queued after them, and the corners that the centre that failed had claimed.
+  bool undo(const CoarseStep& out, Index settled) {
+    for (Index r = first_; r < first_ + settled; ++r)
+      for (Index f : out.children[r]) fine_[f].role = kUnvisited;
+    for (Index q = settled; q < queued_; ++q) fine_[queue_[q]].role = kUnvisited;
+    if (settled < queued_)
+      for (int i = 0; i < claimed_; ++i) fine_[claimed_corners_[i]].role = kUnvisited;
     for (Index v : touched_vertices_) vclass_[v] = kUnclassified;
-    out.truncate(first_);
+    end_ = first_;
     return false;
   }
 
@@ -395,8 +410,13 @@ class Crawler {
   const VertexFacts& facts_;
   std::vector<std::uint8_t>& vclass_;
   std::span<const Index> face_at_, vertex_at_;
-  std::vector<Index> queue_, touched_faces_, touched_vertices_;
+  std::vector<Index> queue_;  // the current crawl's centre faces, by coarse id - first_
+  std::vector<Index> touched_vertices_;
+  std::array<Index, 3> claimed_corners_{};  // by the centre being settled
+  int claimed_ = 0;
+  Index queued_ = 0;
   Index first_ = 0;  // the first coarse face of the current crawl
+  Index end_ = 0;    // the coarse faces made so far
   bool crawl_turned_ = false, turned_ = false;
 };
 
