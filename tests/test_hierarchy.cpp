@@ -504,3 +504,54 @@ TEST(Hierarchy, RefusesSubdividedMeshesThatShareAVertex) {
     }
   }
 }
+
+// Recovery's promise on random damage: it refuses a mesh exactly when validate() finds it not manifold,
+// whichever way its check goes (the coarsest level's fans after a successful crawl, or the input's). The
+// damage: two base vertices glued (every crawl still succeeds), a base vertex glued to any vertex, a face
+// turned over as well, a corner moved to another vertex, or faces turned over alone (only the orientation is
+// wrong: accepted); half of the meshes shuffled, and one size large enough for a local order.
+TEST(Hierarchy, RefusesExactlyTheMeshesThatValidateFindsNotManifold) {
+  std::mt19937 rng(11);
+  struct Case {
+    ExampleShape shape;
+    int levels, trials;
+  };
+  int refused = 0, accepted = 0;
+  for (const Case& c : {Case{ExampleShape::Sphere, 2, 40}, Case{ExampleShape::Sphere, 3, 40},
+                        Case{ExampleShape::Torus, 2, 40}, Case{ExampleShape::Patch, 3, 40},
+                        Case{ExampleShape::Sphere, 6, 8}}) {
+    const TriangleMesh base = make_example(c.shape, {.levels = c.levels}).mesh;
+    const SubdivisionHierarchy h = recover_hierarchy(base);
+    const Index coarse = h.levels[0].num_vertices, nv = base.num_vertices(), nf = base.num_faces();
+    auto pick = [&](Index n) { return std::uniform_int_distribution<Index>(0, n - 1)(rng); };
+    auto glue = [](TriangleMesh& m, Index from, Index to) {
+      for (Triangle& t : m.triangles)
+        for (Index& v : t) v = v == from ? to : v;
+    };
+    for (int trial = 0; trial < c.trials; ++trial) {
+      TriangleMesh m = base;
+      const int kind = trial % 5;
+      if (kind == 0 || kind == 2) glue(m, h.vertex_order[pick(coarse)], h.vertex_order[pick(coarse)]);
+      if (kind == 1) glue(m, h.vertex_order[pick(coarse)], pick(nv));
+      for (int turned = 0; turned < (kind == 2 ? 1 : kind == 4 ? 3 : 0); ++turned) {
+        Triangle& t = m.triangles[pick(nf)];
+        std::swap(t[1], t[2]);
+      }
+      if (kind == 3) m.triangles[pick(nf)][pick(3)] = pick(nv);
+      if (trial % 2 == 1) m = shuffled(m, static_cast<unsigned>(trial));
+      const ValidationReport r = validate(m);
+      bool threw = false;
+      try {
+        recover_hierarchy(m);
+      } catch (const MeshError& e) {
+        threw = true;
+        EXPECT_EQ(std::string(e.what()), "not a manifold triangle mesh: " + r.first_problem);
+      }
+      EXPECT_EQ(threw, !r.manifold())
+          << "shape " << int(c.shape) << ", " << c.levels << " levels, trial " << trial;
+      (threw ? refused : accepted) += 1;
+    }
+  }
+  EXPECT_GT(refused, 40);  // both outcomes occur often enough to mean something
+  EXPECT_GT(accepted, 30);
+}
