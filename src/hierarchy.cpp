@@ -120,7 +120,10 @@ Faces input_faces(std::span<const Triangle> tris, Index nv, VertexFacts& facts, 
   return faces;
 }
 
-enum : std::uint8_t { kUnclassified = 0, kEven = 1, kOdd = 2 };
+// A vertex's state during one level's crawl: its VertexFacts::kind bits, and its class in the bits above
+// them. One byte array for both: the crawl reads a vertex's kind and class together (two arrays of #V bytes
+// did not fit the second-level cache together at 655k vertices).
+enum : std::uint8_t { kUnclassified = 0, kEven = 4, kOdd = 8, kClass = kEven | kOdd };
 
 // One level down, in input vertex ids: coarse face r = (A, B, C) with the twins of its half-edges, its children in
 // the finer level (corner at A, at B, at C, centre) and its odd vertices on AB, BC, CA.
@@ -222,12 +225,12 @@ void survey(const LevelView& L, std::span<const Index> centres, Surroundings* ou
 
 class Crawler {
  public:
-  // `vclass` is scratch space of #V entries, all kUnclassified. Fine face f and vertex v are face face_at[f] and
-  // vertex vertex_at[v] of the input (empty: f and v); the crawls take their seeds in the input's face order and
-  // failures name input vertices, so that the order of `fine` does not matter.
-  Crawler(LevelView fine, const VertexFacts& facts, std::vector<std::uint8_t>& vclass, std::span<const Index> face_at,
-          std::span<const Index> vertex_at)
-      : fine_(fine), facts_(facts), vclass_(vclass), face_at_(face_at), vertex_at_(vertex_at) {}
+  // `vstate` is scratch space of #V entries: facts.kind, all kUnclassified. Fine face f and vertex v are face
+  // face_at[f] and vertex vertex_at[v] of the input (empty: f and v); the crawls take their seeds in the
+  // input's face order and failures name input vertices, so that the order of `fine` does not matter.
+  Crawler(LevelView fine, const VertexFacts& facts, std::vector<std::uint8_t>& vstate,
+          std::span<const Index> face_at, std::span<const Index> vertex_at)
+      : fine_(fine), facts_(facts), vstate_(vstate), face_at_(face_at), vertex_at_(vertex_at) {}
 
   // One level down on every component; false (with `reason`) if a component has none. `components` counts them.
   bool run(CoarseStep& out, std::string& reason, Index& components) {
@@ -298,10 +301,11 @@ class Crawler {
   }
 
   bool classify(Index v, std::uint8_t c) {
-    std::uint8_t& have = vclass_[v];
+    std::uint8_t& state = vstate_[v];
+    const std::uint8_t have = state & kClass;
     if (have == c) return true;
     if (have != kUnclassified) return false;  // both even and odd
-    have = c;
+    state |= c;
     touched_vertices_.push_back(v);
     return true;
   }
@@ -315,7 +319,7 @@ class Crawler {
     const Triangle& t = fine_[c].tri;
     claimed_ = 0;
     for (int k = 0; k < 3; ++k)
-      if (!facts_.regular(t[k])) return false;
+      if (!(vstate_[t[k]] & VertexFacts::kRegular)) return false;
     for (int k = 0; k < 3; ++k) {
       const Index g = s.corner[k];
       if (g == kInvalidIndex || fine_[g].role != kUnvisited) return false;  // a centre face has three corner faces
@@ -329,7 +333,8 @@ class Crawler {
     if (!classify(A, kEven) || !classify(B, kEven) || !classify(C, kEven)) return false;
     std::array<Index, 3> twins;
     for (int k = 0; k < 3; ++k) {
-      if (facts_.boundary(t[k])) {  // three faces: corner, centre, corner; the walk leaves after the corner
+      if (vstate_[t[k]] &
+          VertexFacts::kBoundary) {  // three faces: corner, centre, corner; the walk leaves after the corner
         if (s.left_at[k] != 2) return false;
         twins[k] = kNoTwin;
         continue;
@@ -375,7 +380,7 @@ class Crawler {
     for (Index q = settled; q < queued_; ++q) fine_[queue_[q]].role = kUnvisited;
     if (settled < queued_)
       for (int i = 0; i < claimed_; ++i) fine_[claimed_corners_[i]].role = kUnvisited;
-    for (Index v : touched_vertices_) vclass_[v] = kUnclassified;
+    for (Index v : touched_vertices_) vstate_[v] &= ~kClass;
     end_ = first_;
     return false;
   }
@@ -408,7 +413,7 @@ class Crawler {
 
   LevelView fine_;
   const VertexFacts& facts_;
-  std::vector<std::uint8_t>& vclass_;
+  std::vector<std::uint8_t>& vstate_;
   std::span<const Index> face_at_, vertex_at_;
   std::vector<Index> queue_;  // the current crawl's centre faces, by coarse id - first_
   std::vector<Index> touched_vertices_;
@@ -435,10 +440,10 @@ bool single_oriented_fans(LevelView faces, const VertexFacts& facts) {
 // coarsest level (recover_hierarchy_ordered says why); false says nothing. `finest` is in `order` (see
 // Crawler); the steps are in input face and vertex ids.
 std::vector<CoarseStep> coarsen_all(LevelView finest, const detail::LocalOrder& order,
-                                    const VertexFacts& facts, Index nv, int max_levels, std::string& reason,
+                                    const VertexFacts& facts, int max_levels, std::string& reason,
                                     Index& components, bool* fans_pass = nullptr) {
   std::vector<CoarseStep> steps;
-  std::vector<std::uint8_t> vclass(nv, kUnclassified);
+  std::vector<std::uint8_t> vstate = facts.kind;
   reason.clear();
   components = 0;
   bool turned = false;
@@ -449,14 +454,14 @@ std::vector<CoarseStep> coarsen_all(LevelView finest, const detail::LocalOrder& 
     Index found = 0;
     // The coarse levels come out in crawl order, which does not depend on `order`; their vertices are in its ids.
     const std::span<const Index> face_at = steps.empty() ? order.face_at : std::span<const Index>{};
-    Crawler crawler(level, facts, vclass, face_at, order.vertex_at);
+    Crawler crawler(level, facts, vstate, face_at, order.vertex_at);
     if (!crawler.run(step, why, found)) {
       reason = steps.empty() ? why : "the base mesh is not subdivided: " + why;
       break;
     }
     turned |= crawler.turned();
     if (steps.empty()) components = found;
-    std::fill(vclass.begin(), vclass.end(), kUnclassified);
+    std::copy(facts.kind.begin(), facts.kind.end(), vstate.begin());
     steps.push_back(std::move(step));
     level = steps.back().faces;  // moving a step keeps its buffers
   }
@@ -486,7 +491,7 @@ int depth_of(std::span<const Triangle> tris, Index nv) {
   Faces faces = input_faces(tris, nv, facts, edges);
   std::string reason;
   Index components = 0;
-  return static_cast<int>(coarsen_all(faces, detail::LocalOrder{}, facts, nv, -1, reason, components).size());
+  return static_cast<int>(coarsen_all(faces, detail::LocalOrder{}, facts, -1, reason, components).size());
 }
 
 // Each component's own depth, in the order of their first faces; `whole_depth` when there is one component.
@@ -688,7 +693,7 @@ SubdivisionHierarchy detail::recover_hierarchy_ordered(const TriangleMesh& mesh,
     // input; the crawl's result is used only when they pass, or when validate() finds the orientation to be
     // the mesh's only fault (the same faces, the same crawl).
     bool fans_pass = false;
-    steps = coarsen_all(faces, order, facts, nv, options.max_levels, h.stop_reason, components, &fans_pass);
+    steps = coarsen_all(faces, order, facts, options.max_levels, h.stop_reason, components, &fans_pass);
     crawled = true;
     clear = fans_pass || single_oriented_fans(faces, facts);
   }
@@ -696,7 +701,7 @@ SubdivisionHierarchy detail::recover_hierarchy_ordered(const TriangleMesh& mesh,
     refuse_nonmanifold(mesh);  // returns for a mesh whose only fault is orientation
     if (faces.size() != mesh.num_faces()) faces = input_faces(paired, nv, facts, input_edges);
   }
-  if (!crawled) steps = coarsen_all(faces, order, facts, nv, options.max_levels, h.stop_reason, components);
+  if (!crawled) steps = coarsen_all(faces, order, facts, options.max_levels, h.stop_reason, components);
   // Done with the crawl's inputs: their memory (about 40 bytes a face) serves the canonical levels, which would
   // otherwise take fresh pages.
   faces = Faces();
