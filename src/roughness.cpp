@@ -8,10 +8,11 @@
 #include <rugosa/errors.hpp>
 #include <rugosa/roughness.hpp>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <fmt/format.h>
+#include <memory>
 #include <numbers>
 #include <utility>
 
@@ -156,7 +157,9 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
   // missing face of a boundary edge.
   static_assert(sizeof(Triangle) == 3 * sizeof(Index) && sizeof(Vec3) == 3 * sizeof(double));
   const std::size_t nf = level.num_faces();
-  std::vector<double> face_normals(3 * (nf + 1), 0.0);
+  // Not zeroed first: every entry is written (at 327k faces, a memset of 7.9 MB less).
+  const auto face_normals = std::make_unique_for_overwrite<double[]>(3 * (nf + 1));
+  std::fill(face_normals.get() + 3 * nf, face_normals.get() + 3 * (nf + 1), 0.0);
   detail::for_two_halves(nf, kMinParallel, [&](std::size_t first, std::size_t last) {
     constexpr std::size_t kBlock = 256;  // the corners of a block's faces are fetched before the arithmetic
     for (std::size_t begin = first; begin < last; begin += kBlock) {
@@ -164,7 +167,7 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
       for (std::size_t f = begin; f < begin + count; ++f)
         for (Index v : level.triangles[f]) __builtin_prefetch(&level.positions[v]);
       unit_face_normals(count, level.triangles[begin].data(), level.positions.front().data(),
-                        face_normals.data() + 3 * begin);
+                        face_normals.get() + 3 * begin);
     }
   });
   detail::for_two_halves(n, kMinParallel, [&](std::size_t first, std::size_t last) {
@@ -185,7 +188,8 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
         __builtin_prefetch(&face_normals[3 * std::size_t{faces[2 * i + 1]}]);
       }
       // The edge normal is the sum of the two unit face normals; its length does not change the angle.
-      edge_components(count, coefficients[begin].data(), faces.data(), face_normals.data(), out[0], out[2], out[3]);
+      edge_components(count, coefficients[begin].data(), faces.data(), face_normals.get(), out[0], out[2],
+                      out[3]);
       finish_edge_measures(count, 1.0 / length_scale, stretch / length_scale, 1e-12 * length_scale, out[0], out[1],
                            out[2], out[3]);
     }
