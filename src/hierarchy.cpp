@@ -333,8 +333,8 @@ class Crawler {
     if (!classify(A, kEven) || !classify(B, kEven) || !classify(C, kEven)) return false;
     std::array<Index, 3> twins;
     for (int k = 0; k < 3; ++k) {
-      if (vstate_[t[k]] &
-          VertexFacts::kBoundary) {  // three faces: corner, centre, corner; the walk leaves after the corner
+      // On the boundary: three faces (corner, centre, corner), and the walk leaves after the corner.
+      if (vstate_[t[k]] & VertexFacts::kBoundary) {
         if (s.left_at[k] != 2) return false;
         twins[k] = kNoTwin;
         continue;
