@@ -1,9 +1,18 @@
 #pragma once
 // The CLI's subcommands. Each registers itself on the app and runs from the parsed settings.
 
+#include <rugosa/errors.hpp>
+#include <rugosa/hierarchy.hpp>
+#include <rugosa/mesh.hpp>
+
 #include <CLI/CLI.hpp>
+#include <string>
 
 namespace rugosa::cli {
+
+/// The error of a command that needs subdivision levels, for `mesh` (read from `path`) whose hierarchy `h`
+/// has none: why, and the command that remeshes it (unless the mesh has no faces to remesh).
+MeshError no_levels_error(const std::string& path, const TriangleMesh& mesh, const SubdivisionHierarchy& h);
 
 void add_info_command(CLI::App& app);
 void add_check_command(CLI::App& app);

@@ -17,6 +17,13 @@
 #include <optional>
 
 namespace rugosa::cli {
+
+MeshError no_levels_error(const std::string& path, const TriangleMesh& mesh, const SubdivisionHierarchy& h) {
+  const std::string why = path + ": 0 subdivision levels: " + h.stop_reason;
+  return MeshError(mesh.num_faces() == 0 ? why
+                                         : why + "; remesh it first (rugosa remesh " + path + " -o OUT.ply)");
+}
+
 namespace {
 
 const char* format_name(MeshFormat f) {
@@ -112,6 +119,8 @@ void run_info(const InfoSettings& s) {
   fmt::print("  mean edge       {:.6g}\n", mel);
   if (!r.manifold()) {
     fmt::print("  subdivision levels 0 (not a manifold mesh)\n");
+  } else if (h.depth() == 0 && mesh.num_faces() == 0) {
+    fmt::print("  subdivision levels 0: {}\n", h.stop_reason);
   } else if (h.depth() == 0) {
     fmt::print("  subdivision levels 0: {}\n    not semi-regular: `rugosa remesh {} -o OUT.ply` makes a semi-regular "
                "copy,\n    `rugosa segment {} --remesh -o DIR` segments one and carries the labels back\n",
@@ -168,9 +177,7 @@ void run_coarsen(const CoarsenSettings& s) {
   const MeshFile file = read_mesh(s.input);
   require_manifold(file.mesh, s.input);
   const SubdivisionHierarchy h = recover_hierarchy(file.mesh, {.check_manifold = false});
-  if (h.depth() == 0)
-    throw MeshError(s.input + ": 0 subdivision levels: " + h.stop_reason + "; remesh it first (rugosa remesh " + s.input +
-                    " -o OUT.ply)");
+  if (h.depth() == 0) throw no_levels_error(s.input, file.mesh, h);
   if (s.level > h.depth())
     throw InvalidArgument(fmt::format("{}: --level {} but the mesh has levels 0 to {}", s.input, s.level, h.depth()));
   const TriangleMesh m = level_mesh(h, file.mesh, s.level);

@@ -72,9 +72,7 @@ void run_roughness(const RoughnessSettings& s) {
   const MeshFile file = read_mesh(s.mesh);
   require_manifold(file.mesh, s.mesh);
   const SubdivisionHierarchy h = recover_hierarchy(file.mesh, {.check_manifold = false});  // checked above
-  if (h.depth() == 0)
-    throw MeshError(s.mesh + ": 0 subdivision levels: " + h.stop_reason + "; remesh it first (rugosa remesh " + s.mesh +
-                    " -o OUT.ply)");
+  if (h.depth() == 0) throw no_levels_error(s.mesh, file.mesh, h);
   std::vector<int> levels;
   if (s.level == "all") {
     for (int j = 0; j < h.depth(); ++j) levels.push_back(j);

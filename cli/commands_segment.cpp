@@ -99,6 +99,7 @@ void run_segment(const SegmentSettings& s) {
   try {
     seg = segment(mesh, o);
   } catch (const NotSemiRegular& e) {
+    if (mesh.num_faces() == 0) throw MeshError(s.mesh + ": " + e.what());
     throw MeshError(s.mesh + ": " + e.what() + "; rerun with --remesh to segment a semi-regular remeshing of it");
   } catch (const MeshError& e) {
     throw MeshError(s.mesh + ": " + e.what());

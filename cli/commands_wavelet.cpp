@@ -53,9 +53,7 @@ Input load_semi_regular(const std::string& path, int max_levels) {
   if (r.isolated_vertices > 0)
     throw MeshError(fmt::format("{}: {} isolated vertices (in no face); remove them first", path, r.isolated_vertices));
   in.hierarchy = recover_hierarchy(in.file.mesh, {.max_levels = max_levels, .check_manifold = false});
-  if (in.hierarchy.depth() == 0)
-    throw MeshError(path + ": 0 subdivision levels: " + in.hierarchy.stop_reason +
-                    "; remesh it first (rugosa remesh " + path + " -o OUT.ply)");
+  if (in.hierarchy.depth() == 0) throw no_levels_error(path, in.file.mesh, in.hierarchy);
   return in;
 }
 

@@ -236,7 +236,7 @@ class Crawler {
   bool run(CoarseStep& out, std::string& reason, Index& components) {
     const Index nf = static_cast<Index>(fine_.size());
     if (nf == 0 || nf % 4 != 0) {
-      reason = fmt::format("{} face{} is not a multiple of 4", nf, nf == 1 ? "" : "s");
+      reason = nf == 0 ? "no faces" : fmt::format("{} face{} is not a multiple of 4", nf, nf == 1 ? "" : "s");
       return false;
     }
     // Coarse faces are written at their ids and centres queued at theirs (less than a quarter of the faces

@@ -244,6 +244,23 @@ TEST_F(Cli, InfoReportsSubdivisionLevels) {
   EXPECT_NE(r.out.find("`rugosa segment " + tetra.string() + " --remesh -o DIR`"), std::string::npos) << r.out;
 }
 
+// A mesh without faces has no levels, and nothing to remesh: no command suggests remeshing it.
+TEST_F(Cli, AMeshWithoutFacesGetsNoRemeshHint) {
+  const fs::path empty = dir_ / "empty.off";
+  std::ofstream(empty) << "OFF\n0 0 0\n";
+  CliResult r = run("info \"" + empty.string() + "\"");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("subdivision levels 0: no faces\n"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("remesh"), std::string::npos) << r.out;
+  for (const std::string command : {"coarsen --level 0", "roughness", "analyze", "segment"}) {
+    const std::string name = command.substr(0, command.find(' '));
+    r = run(command + " \"" + empty.string() + "\" -o \"" + (dir_ / "out" / name).string() + "\"");
+    EXPECT_EQ(r.code, 2) << command;
+    EXPECT_EQ(r.err, "rugosa: error: " + empty.string() + ": 0 subdivision levels: no faces\n") << command;
+  }
+  EXPECT_TRUE(fs::is_empty(dir_ / "out"));
+}
+
 TEST_F(Cli, CoarsenWritesTheBaseAndRefusesFlatMeshes) {
   const fs::path mesh = dir_ / "torus.ply";
   ASSERT_EQ(run("example torus --levels 2 -o \"" + mesh.string() + "\"").code, 0);

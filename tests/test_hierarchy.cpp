@@ -365,6 +365,9 @@ TEST(Hierarchy, NotSemiRegularGivesZeroLevelsAndAReason) {
   const SubdivisionHierarchy square = recover_hierarchy(test::square());
   EXPECT_EQ(square.depth(), 0);
   EXPECT_EQ(square.stop_reason, "2 faces is not a multiple of 4");
+  const SubdivisionHierarchy none = recover_hierarchy(TriangleMesh{});
+  EXPECT_EQ(none.depth(), 0);
+  EXPECT_EQ(none.stop_reason, "no faces");
   // A subdivided mesh with one face flipped to another diagonal is semi-regular nowhere.
   TriangleMesh m = subdivide_midpoint(test::tetrahedron());
   const MeshTopology topo = build_topology(m);
