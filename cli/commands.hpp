@@ -10,6 +10,9 @@
 
 namespace rugosa::cli {
 
+/// "1 face", "2 faces": a count and its noun (which takes an s).
+std::string count_of(std::size_t n, const std::string& noun);
+
 /// The error of a command that needs subdivision levels, for `mesh` (read from `path`) whose hierarchy `h`
 /// has none: why, and the command that remeshes it (unless the mesh has no faces to remesh).
 MeshError no_levels_error(const std::string& path, const TriangleMesh& mesh, const SubdivisionHierarchy& h);

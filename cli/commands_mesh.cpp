@@ -18,6 +18,10 @@
 
 namespace rugosa::cli {
 
+std::string count_of(std::size_t n, const std::string& noun) {
+  return fmt::format("{} {}{}", n, noun, n == 1 ? "" : "s");
+}
+
 MeshError no_levels_error(const std::string& path, const TriangleMesh& mesh, const SubdivisionHierarchy& h) {
   const std::string why = path + ": 0 subdivision levels: " + h.stop_reason;
   return MeshError(mesh.num_faces() == 0 ? why

@@ -220,17 +220,18 @@ void run_segment(const SegmentSettings& s) {
     write_file_atomic(tmp / "summary.json", summary.dump(2) + "\n");
     if (s.report) write_report(tmp, {.up = s.up});
   });
-  fmt::print("{}: {} levels segmented into {}; input coloured by level {} in {}/input-segmented.ply\n", s.mesh,
-             seg.levels.size(), s.dir, color_level, s.dir);
+  fmt::print("{}: {} segmented into {}; input coloured by level {} in {}/input-segmented.ply\n", s.mesh,
+             count_of(seg.levels.size(), "level"), s.dir, color_level, s.dir);
   if (s.report) fmt::print("  report: {}/report.html\n", s.dir);
   if (remeshed)
-    fmt::print("  remeshed ({} faces) in {}/remeshed.ply; labels on the original's {} faces in {}/labels-on-original.seg "
-               "and original-segmented.ply\n{}",
-               mesh.num_faces(), s.dir, file.mesh.num_faces(), s.dir,
-               remesh_report_text(remesh_json));
+    fmt::print(
+        "  remeshed ({}) in {}/remeshed.ply; labels on the original's {} in {}/labels-on-original.seg "
+        "and original-segmented.ply\n{}",
+        count_of(mesh.num_faces(), "face"), s.dir, count_of(file.mesh.num_faces(), "face"), s.dir,
+        remesh_report_text(remesh_json));
   for (const auto& L : seg.levels)
-    fmt::print("  level {}: {} faces, {} clusters, {} regions\n", L.level, L.mesh.num_faces(), L.clustering.count,
-               L.merged.regions.count);
+    fmt::print("  level {}: {}, {}, {}\n", L.level, count_of(L.mesh.num_faces(), "face"),
+               count_of(L.clustering.count, "cluster"), count_of(L.merged.regions.count, "region"));
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "remesh_report.hpp"
 
+#include "commands.hpp"
+
 #include <rugosa/errors.hpp>
 #include <rugosa/hierarchy.hpp>
 #include <rugosa/validation.hpp>
@@ -75,19 +77,21 @@ std::string remesh_report_text(const nlohmann::ordered_json& j) {
   const auto& ti = j["topology"]["input"];
   const auto& to = j["topology"]["output"];
   return fmt::format(
-      "  {} levels over a base of {} faces: {} vertices, {} faces (rugosa info finds {} levels)\n"
+      "  {} over a base of {}: {} vertices, {} faces (rugosa info finds {})\n"
       "  Hausdorff distance: max {:.4f}% (input to output {:.4f}%, output to input {:.4f}%), RMS {:.4f}% "
       "of the bounding-box diagonal\n"
       "  flipped faces {}, degenerate faces {}\n"
       "  new vertices: {} along the normal, {} at the closest point, {} relaxed, {} kept at the "
       "prediction, {} at the edge midpoint\n"
       "  topology: genus {}, components {}, boundary loops {} (input: {}, {}, {})\n",
-      j["levels"].get<int>(), j["base"]["faces"].get<std::size_t>(), j["output"]["vertices"].get<std::size_t>(),
-      j["output"]["faces"].get<std::size_t>(), j["recovered_levels"].get<int>(), hd["max"].get<double>(),
-      hd["input_to_output_max"].get<double>(), hd["output_to_input_max"].get<double>(), hd["rms"].get<double>(),
-      j["flipped_faces"].get<std::size_t>(), j["degenerate_faces"].get<std::size_t>(),
-      j["new_vertices"]["along_normal"].get<std::size_t>(), j["new_vertices"]["closest_point"].get<std::size_t>(),
-      j["new_vertices"]["relaxed"].get<std::size_t>(), j["new_vertices"]["kept_prediction"].get<std::size_t>(),
+      count_of(j["levels"].get<std::size_t>(), "level"),
+      count_of(j["base"]["faces"].get<std::size_t>(), "face"), j["output"]["vertices"].get<std::size_t>(),
+      j["output"]["faces"].get<std::size_t>(), count_of(j["recovered_levels"].get<std::size_t>(), "level"),
+      hd["max"].get<double>(), hd["input_to_output_max"].get<double>(),
+      hd["output_to_input_max"].get<double>(), hd["rms"].get<double>(), j["flipped_faces"].get<std::size_t>(),
+      j["degenerate_faces"].get<std::size_t>(), j["new_vertices"]["along_normal"].get<std::size_t>(),
+      j["new_vertices"]["closest_point"].get<std::size_t>(), j["new_vertices"]["relaxed"].get<std::size_t>(),
+      j["new_vertices"]["kept_prediction"].get<std::size_t>(),
       j["new_vertices"]["midpoint"].get<std::size_t>(), to["genus"].get<long>(),
       to["components"].get<std::size_t>(), to["boundary_loops"].get<std::size_t>(), ti["genus"].get<long>(),
       ti["components"].get<std::size_t>(), ti["boundary_loops"].get<std::size_t>());

@@ -261,6 +261,21 @@ TEST_F(Cli, AMeshWithoutFacesGetsNoRemeshHint) {
   EXPECT_TRUE(fs::is_empty(dir_ / "out"));
 }
 
+// Counts of one say so: "1 face", not "1 faces".
+TEST_F(Cli, ACountOfOneIsSingular) {
+  const fs::path triangle = dir_ / "triangle.off";
+  std::ofstream(triangle) << "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  const CliResult r = run("segment \"" + triangle.string() + "\" --remesh --remesh-levels 1 -o \"" +
+                          (dir_ / "out" / "s").string() + "\"");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find(": 1 level segmented into "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("labels on the original's 1 face in "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  1 level over a base of 1 face: 6 vertices, 4 faces (rugosa info finds 1 level)\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("  level 0: 1 face, 2 clusters, 1 region\n"), std::string::npos) << r.out;
+}
+
 TEST_F(Cli, CoarsenWritesTheBaseAndRefusesFlatMeshes) {
   const fs::path mesh = dir_ / "torus.ply";
   ASSERT_EQ(run("example torus --levels 2 -o \"" + mesh.string() + "\"").code, 0);
