@@ -10,7 +10,7 @@
 
 namespace rugosa::cli {
 
-/// "1 face", "2 faces": a count and its noun (which takes an s).
+/// "1 face", "2 faces", "2 vertices": a count and its noun.
 std::string count_of(std::size_t n, const std::string& noun);
 
 /// The error of a command that needs subdivision levels, for `mesh` (read from `path`) whose hierarchy `h`

@@ -19,7 +19,9 @@
 namespace rugosa::cli {
 
 std::string count_of(std::size_t n, const std::string& noun) {
-  return fmt::format("{} {}{}", n, noun, n == 1 ? "" : "s");
+  if (n == 1) return "1 " + noun;
+  if (noun.ends_with("vertex")) return fmt::format("{} {}ices", n, noun.substr(0, noun.size() - 2));
+  return fmt::format("{} {}s", n, noun);
 }
 
 MeshError no_levels_error(const std::string& path, const TriangleMesh& mesh, const SubdivisionHierarchy& h) {
@@ -132,8 +134,8 @@ void run_info(const InfoSettings& s) {
   } else {
     fmt::print("  subdivision levels {}{}\n", h.depth(), h.stop_reason.empty() ? "" : " (" + h.stop_reason + ")");
     for (int l = 0; l <= h.depth(); ++l)
-      fmt::print("    level {}: {} vertices, {} edges, {} faces\n", l, h.levels[l].num_vertices,
-                 h.levels[l].num_edges, h.levels[l].triangles.size());
+      fmt::print("    level {}: {}, {}, {}\n", l, count_of(h.levels[l].num_vertices, "vertex"),
+                 count_of(h.levels[l].num_edges, "edge"), count_of(h.levels[l].triangles.size(), "face"));
   }
   if (h.component_levels.size() > 1) fmt::print("  levels of each component {}\n", fmt::join(h.component_levels, ", "));
   if (r.isolated_vertices) fmt::print("  isolated vertices {}\n", r.isolated_vertices);
@@ -168,8 +170,8 @@ void run_example(const ExampleSettings& s) {
   truth.replace_extension(".truth.seg");
   write_mesh(s.output, ex.mesh);
   write_labels(truth, ex.face_truth);
-  fmt::print("wrote {} ({} vertices, {} faces, {} levels) and {}\n", s.output, ex.mesh.num_vertices(),
-             ex.mesh.num_faces(), ex.levels, truth.string());
+  fmt::print("wrote {} ({}, {}, {}) and {}\n", s.output, count_of(ex.mesh.num_vertices(), "vertex"),
+             count_of(ex.mesh.num_faces(), "face"), count_of(ex.levels, "level"), truth.string());
 }
 
 struct CoarsenSettings {
@@ -188,8 +190,8 @@ void run_coarsen(const CoarsenSettings& s) {
   WriteOptions w;
   w.precision = file.precision;
   write_mesh(s.output, m, {}, w);
-  fmt::print("wrote {}: level {} of {}, {} vertices, {} faces\n", s.output, s.level, h.depth(), m.num_vertices(),
-             m.num_faces());
+  fmt::print("wrote {}: level {} of {}, {}, {}\n", s.output, s.level, h.depth(),
+             count_of(m.num_vertices(), "vertex"), count_of(m.num_faces(), "face"));
 }
 
 }  // namespace
@@ -221,7 +223,8 @@ void add_check_command(CLI::App& app) {
   cmd->callback([s] {
     const MeshFile file = read_mesh(s->mesh, {.triangulate = s->triangulate});
     require_manifold(file.mesh, s->mesh);
-    fmt::print("{}: ok ({} vertices, {} faces)\n", s->mesh, file.mesh.num_vertices(), file.mesh.num_faces());
+    fmt::print("{}: ok ({}, {})\n", s->mesh, count_of(file.mesh.num_vertices(), "vertex"),
+               count_of(file.mesh.num_faces(), "face"));
   });
 }
 

@@ -98,8 +98,8 @@ void run_analyze(const AnalyzeSettings& s) {
   summary["levels"] = levels;
   save_decomposition(s.dir, in.hierarchy, in.file.mesh, d, options);
   write_file_atomic(std::filesystem::path(s.dir) / "summary.json", summary.dump(2) + "\n");
-  fmt::print("{}: {} levels, {} base vertices; wrote {}/ (base.ply, coefficients-*.ply, summary.json)\n", s.mesh,
-             in.hierarchy.depth(), d.base.size(), s.dir);
+  fmt::print("{}: {}, {}; wrote {}/ (base.ply, coefficients-*.ply, summary.json)\n", s.mesh,
+             count_of(in.hierarchy.depth(), "level"), count_of(d.base.size(), "base vertex"), s.dir);
   for (const auto& l : levels)
     fmt::print("  level {}: {} coefficients, mean norm {:.4g}, max {:.4g}\n", l["level"].get<int>(),
                l["coefficients"].get<std::size_t>(), l["mean_norm"].get<double>(), l["max_norm"].get<double>());
@@ -113,7 +113,8 @@ void run_synthesize(const SynthesizeSettings& s) {
   const StoredDecomposition stored = load_decomposition(s.dir);
   const TriangleMesh m = synthesize_mesh(stored);
   write_mesh(s.output, m);
-  fmt::print("wrote {} ({} vertices, {} faces)\n", s.output, m.num_vertices(), m.num_faces());
+  fmt::print("wrote {} ({}, {})\n", s.output, count_of(m.num_vertices(), "vertex"),
+             count_of(m.num_faces(), "face"));
 }
 
 struct FilterSettings {

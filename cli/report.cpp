@@ -4,6 +4,8 @@
 
 #include "report.hpp"
 
+#include "commands.hpp"
+
 #include "figures.hpp"
 #include "report_assets.hpp"
 
@@ -177,20 +179,22 @@ std::filesystem::path write_report(const std::filesystem::path& dir, const Repor
     if (!l.contains("level") || !l["level"].is_number_integer())
       throw InputError(summary_path.string(), "", "a level without its number");
     const int j = l["level"].get<int>();
-    entries.push_back(make_entry(dir / fmt::format("level{}", j) / "mesh.ply", fmt::format("level{}", j),
-                                 {{"key", fmt::format("level{}", j)},
-                                  {"title", fmt::format("level {} ({} faces)", j, l.value("faces", 0))},
-                                  {"level", j}}));
+    entries.push_back(
+        make_entry(dir / fmt::format("level{}", j) / "mesh.ply", fmt::format("level{}", j),
+                   {{"key", fmt::format("level{}", j)},
+                    {"title", fmt::format("level {} ({})", j, count_of(l.value("faces", 0u), "face"))},
+                    {"level", j}}));
   }
   const std::filesystem::path input = dir / "input-segmented.ply";
   const std::size_t input_faces = summary.value("faces", std::size_t{0});
   const int colored_by = summary.contains("parameters") ? summary["parameters"].value("color_level", -1) : -1;
   if (std::filesystem::exists(input) && input_faces <= options.max_input_faces)
-    entries.push_back(make_entry(input, "input",
-                                 {{"key", "input"},
-                                  {"title", fmt::format("input ({} faces), by level {}", input_faces, colored_by)},
-                                  {"level", -1},
-                                  {"colored_by", colored_by}}));
+    entries.push_back(make_entry(
+        input, "input",
+        {{"key", "input"},
+         {"title", fmt::format("input ({}), by level {}", count_of(input_faces, "face"), colored_by)},
+         {"level", -1},
+         {"colored_by", colored_by}}));
 
   std::string data = "<script type=\"application/json\" id=\"rugosa-summary\">" + script_json(summary) + "</script>\n";
   Json metas = Json::array();

@@ -274,6 +274,17 @@ TEST_F(Cli, ACountOfOneIsSingular) {
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("  level 0: 1 face, 2 clusters, 1 region\n"), std::string::npos) << r.out;
+  // A triangle split once: its base level has one face.
+  const fs::path split = dir_ / "split.off";
+  std::ofstream(split) << "OFF\n6 4 0\n0 0 0\n2 0 0\n0 2 0\n1 0 0\n1 1 0\n0 1 0\n"
+                          "3 0 3 5\n3 3 1 4\n3 5 4 2\n3 3 4 5\n";
+  const CliResult info = run("info \"" + split.string() + "\"");
+  ASSERT_EQ(info.code, 0) << info.err;
+  EXPECT_NE(info.out.find("    level 0: 3 vertices, 3 edges, 1 face\n"), std::string::npos) << info.out;
+  const CliResult coarse =
+      run("coarsen \"" + split.string() + "\" --level 0 -o \"" + (dir_ / "out" / "b.off").string() + "\"");
+  ASSERT_EQ(coarse.code, 0) << coarse.err;
+  EXPECT_NE(coarse.out.find(": level 0 of 1, 3 vertices, 1 face\n"), std::string::npos) << coarse.out;
 }
 
 TEST_F(Cli, CoarsenWritesTheBaseAndRefusesFlatMeshes) {
