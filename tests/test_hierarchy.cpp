@@ -413,7 +413,8 @@ TEST(Hierarchy, LevelMeshRejectsMissingLevels) {
   EXPECT_EQ(level_mesh(h, m, 1).num_faces(), m.num_faces());
 }
 
-// Also on a large shuffled mesh, where the fan walks run beside the crawl and fail, and the crawl's result stands.
+// Also on a large shuffled mesh. The crawl crosses faces of opposite orientation, so the fan walks run on the
+// input and fail, validate() finds only the orientation wrong, and the crawl's result stands.
 TEST(Hierarchy, FacesThatDisagreeOnOrientationChangeNothing) {
   for (int levels : {3, 6}) {
     const TriangleMesh sphere = make_example(ExampleShape::Sphere, {.levels = levels}).mesh;
@@ -442,7 +443,7 @@ TEST(Hierarchy, RefusesNonManifoldMeshesWithTheValidationMessage) {
   for (const Triangle& t : {Triangle{0, n, n + 1}, Triangle{0, n + 1, n + 2}, Triangle{0, n + 2, n}, Triangle{n, n + 2, n + 1}})
     bowtie.triangles.push_back(t);
   bad.push_back(bowtie);
-  bad.push_back(shuffled(bowtie, 3));  // crawled in a local order, beside the fan walks
+  bad.push_back(shuffled(bowtie, 3));  // in a local order; its crawl fails, so the walks run on the input
   TriangleMesh crowded = sphere;
   crowded.triangles.push_back({sphere.triangles[3][1], sphere.triangles[3][0], n - 1});
   bad.push_back(crowded);
