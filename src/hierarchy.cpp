@@ -60,9 +60,10 @@ struct alignas(32) Face {
 using LevelView = std::span<Face>;
 using Faces = std::vector<Face, detail::UninitializedAllocator<Face>>;  // filled by two threads (parallel.hpp)
 
-// Facts about the vertices that hold at every level: an even vertex keeps its number of faces and its boundary
-// status when its level is subdivided.
-// The crawl reads only `kind`, a byte per vertex: a quarter of `faces`, so more of it stays in the caches.
+// Facts about the vertices that hold at every level: an even vertex keeps its number of faces and its
+// boundary status when its level is subdivided. The crawl reads only `kind`, a byte per vertex (a quarter of
+// `faces`, so more of it stays in the caches), through a copy that also holds each vertex's class (see
+// kClass).
 struct VertexFacts {
   enum : std::uint8_t { kBoundary = 1, kRegular = 2 };
   std::vector<Index> faces;        // faces around each vertex
@@ -124,6 +125,7 @@ Faces input_faces(std::span<const Triangle> tris, Index nv, VertexFacts& facts, 
 // them. One byte array for both: the crawl reads a vertex's kind and class together (two arrays of #V bytes
 // did not fit the second-level cache together at 655k vertices).
 enum : std::uint8_t { kUnclassified = 0, kEven = 4, kOdd = 8, kClass = kEven | kOdd };
+static_assert((kClass & (VertexFacts::kBoundary | VertexFacts::kRegular)) == 0);
 
 // One level down, in input vertex ids: coarse face r = (A, B, C) with the twins of its half-edges, its children in
 // the finer level (corner at A, at B, at C, centre) and its odd vertices on AB, BC, CA.
