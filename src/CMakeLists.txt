@@ -5,6 +5,7 @@ add_library(rugosa
   validation.cpp
   subdivision.cpp
   hierarchy.cpp
+  half_edges.cpp
   locality.cpp
   lifting.cpp
   wavelet_io.cpp

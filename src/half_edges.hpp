@@ -1,9 +1,10 @@
 #pragma once
 // Pairing the half-edges of an indexed triangle mesh, for the passes that need twins but not the full
 // MeshTopology (hierarchy recovery, the manifold check): half-edges are bucketed on their smaller endpoint (a
-// counting sort, each half of the faces by its own thread), and in each bucket (about 6 entries) every half-edge
-// finds its partner by comparing with all the others (a large bucket is sorted instead), each half of the vertex
-// range by its own thread. Memory while pairing: 8 bytes per half-edge and 20 per vertex, nothing kept.
+// counting sort, each half of the faces by its own thread), and in each bucket (about 6 entries) every
+// half-edge finds its partner by comparing with all the others (a large bucket is sorted instead), each half
+// of the vertex range by its own thread (half_edges.cpp). Memory while pairing: 8 bytes per half-edge and 20
+// per vertex, nothing kept.
 
 #include "parallel.hpp"
 
@@ -41,110 +42,22 @@ inline bool proper_faces(std::span<const Triangle> tris, Index nv) {
 using CrowdedEdges = std::array<std::array<Index, 2>, 2>;
 inline bool any_crowded(const CrowdedEdges& c) { return c[0][0] != kInvalidIndex || c[1][0] != kInvalidIndex; }
 
-/// Half-edge h = 3 f + k runs from tris[f][k] to tris[f][(k + 1) % 3]. Calls pair(h, t) and pair(t, h) for the two
-/// half-edges of every edge that has exactly two, with kSameWay or-ed into the second argument when they run the
-/// same way (their faces disagree on orientation); calls nothing for boundary edges. Counts the corners at every
-/// vertex into corners_at (size nv). Returns, for each half of the vertex range, an edge {lo, hi} with more than two
-/// half-edges, or {kInvalidIndex, kInvalidIndex}. `pair` runs on two threads for large meshes: it must only
-/// write the slots of its first argument. \pre every index < nv, tris.size() <= kMaxPairedFaces.
-template <typename Pair>
-CrowdedEdges pair_half_edges(std::span<const Triangle> tris, Index nv, std::span<Index> corners_at, Pair pair) {
-  struct Keyed {
-    Index hi;    // larger endpoint; the bucket is the smaller one
-    Index half;  // half-edge id, | kSameWay when it runs from hi to the bucket's vertex
-  };
-  struct Count {
-    Index bucket;  // half-edges whose smaller endpoint is the vertex, then the part's cursor into them
-    Index corner;  // faces at the vertex
-  };
-  assert(corners_at.size() == nv && tris.size() <= kMaxPairedFaces);
-  const Index nf = static_cast<Index>(tris.size());
-  const bool parallel = nf >= (Index{1} << 16);
-  CrowdedEdges crowded{{{kInvalidIndex, kInvalidIndex}, {kInvalidIndex, kInvalidIndex}}};
-  // A counting sort of the half-edges on their smaller endpoint, each half of the faces counted and placed by its
-  // own thread (a bucket holds the first half's half-edges, then the second's: face order), then each half of
-  // the buckets sorted by its own thread.
-  auto faces_of = [nf](int part) { return std::array<Index, 2>{part == 0 ? 0 : nf / 2, part == 0 ? nf / 2 : nf}; };
-  std::array<std::vector<Count>, 2> counts;
-  run_two_parts(parallel, [&](int part) {
-    counts[part].assign(nv, Count{0, 0});
-    Count* c = counts[part].data();
-    const auto [first, last] = faces_of(part);
-    for (Index f = first; f < last; ++f) {
-      const Triangle& t = tris[f];
-      for (int k = 0; k < 3; ++k) {
-        ++c[t[k]].corner;
-        ++c[std::min(t[k], t[(k + 1) % 3])].bucket;
-      }
-    }
-  });
-  std::vector<Index> offsets(std::size_t{nv} + 1);
-  Index sum = 0;
-  for (Index v = 0; v < nv; ++v) {
-    Count &c0 = counts[0][v], &c1 = counts[1][v];
-    offsets[v] = sum;
-    corners_at[v] = c0.corner + c1.corner;
-    sum += std::exchange(c0.bucket, sum);
-    sum += std::exchange(c1.bucket, sum);
-  }
-  offsets[nv] = sum;
-  const auto keys = std::make_unique_for_overwrite<Keyed[]>(sum);
-  run_two_parts(parallel, [&](int part) {
-    Count* c = counts[part].data();
-    const auto [first, last] = faces_of(part);
-    for (Index f = first; f < last; ++f)
-      for (int k = 0; k < 3; ++k) {
-        const Index a = tris[f][k], b = tris[f][(k + 1) % 3];
-        keys[c[std::min(a, b)].bucket++] = {std::max(a, b), (3 * f + static_cast<Index>(k)) | (a > b ? kSameWay : 0)};
-      }
-  });
-  std::array<std::vector<Count>, 2>().swap(counts);
-  const Index split = parallel ? nv / 2 : nv;
-  constexpr std::ptrdiff_t kSmallBucket = 12;
-  run_two_parts(parallel, [&](int part) {
-    for (Index v = part == 0 ? 0 : split, end = part == 0 ? split : nv; v < end; ++v) {
-      Keyed* first = keys.get() + offsets[v];
-      Keyed* last = keys.get() + offsets[v + 1];
-      const std::ptrdiff_t n = last - first;
-      if (n <= kSmallBucket) {
-        // Each half-edge looks for its partner among all of the bucket's: a fixed pattern of comparisons, where
-        // sorting about six random keys would mispredict a branch at every other step.
-        for (std::ptrdiff_t i = 0; i < n; ++i) {
-          const Index hi = first[i].hi;
-          std::ptrdiff_t partner = i;
-          int count = 0;
-          for (std::ptrdiff_t j = 0; j < n; ++j) {
-            const bool same = first[j].hi == hi;
-            count += same;
-            partner = same && j != i ? j : partner;
-          }
-          if (count == 2) {
-            const Index a = first[i].half, b = first[partner].half;
-            pair(a & ~kSameWay, (b & ~kSameWay) | ((a ^ b) & kSameWay ? 0 : kSameWay));
-          } else if (count > 2 && crowded[part][0] == kInvalidIndex) {
-            crowded[part] = {v, hi};
-          }
-        }
-        continue;
-      }
-      for (Keyed* i = first + 1; i < last; ++i)
-        for (Keyed* j = i; j > first && j->hi < (j - 1)->hi; --j) std::swap(*j, *(j - 1));
-      for (Keyed* run = first; run != last;) {
-        Keyed* run_end = run + 1;
-        while (run_end != last && run_end->hi == run->hi) ++run_end;
-        if (run_end - run == 2) {
-          const Index same_way = (run[0].half ^ run[1].half) & kSameWay ? 0 : kSameWay;
-          pair(run[0].half & ~kSameWay, (run[1].half & ~kSameWay) | same_way);
-          pair(run[1].half & ~kSameWay, (run[0].half & ~kSameWay) | same_way);
-        } else if (run_end - run > 2 && crowded[part][0] == kInvalidIndex) {
-          crowded[part] = {v, run->hi};
-        }
-        run = run_end;
-      }
-    }
-  });
-  return crowded;
-}
+/// How pair_half_edges matches the half-edges in each bucket: `fastest` takes the AVX-512 kernel when the
+/// processor has it (AVX-512 F and CD), `portable` the plain C++ one. Both give the same twins (tested).
+enum class PairingKernel { fastest, portable };
+
+/// Half-edge h = 3 f + k runs from tris[f][k] to tris[f][(k + 1) % 3]. Writes twins[h] = t and twins[t] = h
+/// for the two half-edges of every edge that has exactly two, with kSameWay or-ed into the value when they
+/// run the same way (their faces disagree on orientation); leaves twins[h] as it was for boundary half-edges.
+/// Counts the corners at every vertex into corners_at (size nv). Returns, for each half of the vertex range,
+/// an edge {lo, hi} with more than two half-edges, or {kInvalidIndex, kInvalidIndex}; when there is one,
+/// `twins` is unspecified. Runs on two threads for large meshes. \pre every index < nv, no face repeats a
+/// vertex, tris.size() <= kMaxPairedFaces, twins.size() == 3 tris.size().
+CrowdedEdges pair_half_edges(std::span<const Triangle> tris, Index nv, std::span<Index> corners_at,
+                             std::span<Index> twins, PairingKernel kernel = PairingKernel::fastest);
+
+/// Whether PairingKernel::fastest runs the AVX-512 kernel on this processor.
+bool pairing_has_simd_kernel();
 
 /// After pair_half_edges, over n_half = 3 #F half-edges whose twins twin(h) are known (kInvalidIndex on a
 /// boundary): true when no twins run the same way, no two neighbouring faces have the same third vertex (a

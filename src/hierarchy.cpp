@@ -91,7 +91,7 @@ Faces input_faces(std::span<const Triangle> tris, Index nv, VertexFacts& facts, 
     std::fill(twins.get() + 3 * first, twins.get() + 3 * last, kNoTwin);
   });
   const detail::CrowdedEdges crowded =
-      detail::pair_half_edges(tris, nv, facts.faces, [&](Index h, Index t) { twins[h] = t; });
+      detail::pair_half_edges(tris, nv, facts.faces, {twins.get(), std::size_t{3} * nf});
   if (detail::any_crowded(crowded)) return {};
   Faces faces(nf);
   // Boundary vertices are marked on the way; both threads may mark one (with the same value).

@@ -65,8 +65,7 @@ bool clearly_manifold(const TriangleMesh& mesh) {
   for (const Vec3& p : mesh.positions)
     if (!p.allFinite()) return false;
   std::vector<Index> twin(std::size_t{3} * nf, kInvalidIndex), corners_at(nv);
-  if (any_crowded(pair_half_edges(mesh.triangles, nv, corners_at, [&](Index h, Index t) { twin[h] = t; })))
-    return false;
+  if (any_crowded(pair_half_edges(mesh.triangles, nv, corners_at, twin))) return false;
   return single_oriented_fans(
       3 * nf, nv, corners_at, [&](Index h) { return twin[h]; }, [&](Index h) { return mesh.triangles[h / 3][h % 3]; },
       [&](Index h) {

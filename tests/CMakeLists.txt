@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(rugosa_tests
   test_topology.cpp
   test_validation.cpp
+  test_half_edges.cpp
   test_io.cpp
   test_examples.cpp
   test_hierarchy.cpp
@@ -15,7 +16,7 @@ add_executable(rugosa_tests
   test_remesh.cpp
   test_closest_point.cpp
 )
-# test_closest_point.cpp tests an internal header.
+# test_closest_point.cpp and test_half_edges.cpp test internal headers.
 target_include_directories(rugosa_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(rugosa_tests PRIVATE rugosa::rugosa GTest::gtest_main nlohmann_json::nlohmann_json
                       rugosa_warnings)
