@@ -127,10 +127,12 @@ Faces input_faces(std::span<const Triangle> tris, Index nv, VertexFacts& facts, 
 enum : std::uint8_t { kUnclassified = 0, kEven = 4, kOdd = 8, kClass = kEven | kOdd };
 static_assert((kClass & (VertexFacts::kBoundary | VertexFacts::kRegular)) == 0);
 
-// One level down, in input vertex ids: coarse face r = (A, B, C) with the twins of its half-edges, its children in
-// the finer level (corner at A, at B, at C, centre) and its odd vertices on AB, BC, CA.
+// One level down, in input vertex ids: coarse face r = (A, B, C) with the twins of its half-edges, its
+// children in the finer level (corner at A, at B, at C, centre) and its odd vertices on AB, BC, CA; and its
+// number of edges.
 struct CoarseStep {
   Faces faces;
+  Index edges = 0;
   std::vector<std::array<Index, 4>, detail::UninitializedAllocator<std::array<Index, 4>>> children;
   std::vector<std::array<Index, 3>, detail::UninitializedAllocator<std::array<Index, 3>>> odd;
 
@@ -275,6 +277,7 @@ class Crawler {
       ++components;
     }
     out.truncate(end_);
+    out.edges = static_cast<Index>((std::size_t{3} * end_ + boundary_halves_) / 2);
     return true;
   }
 
@@ -286,6 +289,7 @@ class Crawler {
   bool crawl(Index seed, CoarseStep& out) {
     first_ = end_;
     crawl_turned_ = false;
+    crawl_boundary_halves_ = 0;
     queued_ = 0;
     touched_vertices_.clear();
     fine_[seed].role = first_;
@@ -299,7 +303,9 @@ class Crawler {
       qi += n;
     }
     end_ = first_ + queued_;
-    return twins_agree(out) || undo(out, queued_);
+    if (!twins_agree(out)) return undo(out, queued_);
+    boundary_halves_ += crawl_boundary_halves_;
+    return true;
   }
 
   bool classify(Index v, std::uint8_t c) {
@@ -339,6 +345,7 @@ class Crawler {
       if (vstate_[t[k]] & VertexFacts::kBoundary) {
         if (s.left_at[k] != 2) return false;
         twins[k] = kNoTwin;
+        ++crawl_boundary_halves_;
         continue;
       }
       if (s.left_at[k] != 0) return false;
@@ -424,6 +431,7 @@ class Crawler {
   Index queued_ = 0;
   Index first_ = 0;  // the first coarse face of the current crawl
   Index end_ = 0;    // the coarse faces made so far
+  std::size_t boundary_halves_ = 0, crawl_boundary_halves_ = 0;  // coarse ones: of all crawls, of this one
   bool crawl_turned_ = false, turned_ = false;
 };
 
@@ -517,13 +525,6 @@ std::vector<int> component_depths(const TriangleMesh& mesh, int whole_depth) {
   return depths;
 }
 
-// The number of edges of a level: twin pairs and boundary half-edges.
-Index edge_count(std::span<const Face> faces) {
-  std::size_t boundary = 0;
-  for (const Face& f : faces) boundary += std::count(f.twin.begin(), f.twin.end(), kNoTwin);
-  return static_cast<Index>((3 * faces.size() + boundary) / 2);
-}
-
 // Why level j of a canonical hierarchy cannot be a coarse mesh, or empty. `odd` is the number of odd vertices
 // the step to level j + 1 removed, one per coarse edge.
 std::string coarse_mesh_problem(const EdgeNumbering& edges, std::size_t odd) {
@@ -568,7 +569,7 @@ int build_canonical(SubdivisionHierarchy& h, const TriangleMesh& mesh, std::vect
         j == 0 ? number_edges(level.triangles, level.num_vertices)
                : number_subdivided_edges(h.levels[j - 1].triangles, h.levels[j - 1].num_vertices,
                                          h.levels[j - 1].edges, h.levels[j - 1].face_edges);
-    why = coarse_mesh_problem(numbering, edge_count(step.faces));
+    why = coarse_mesh_problem(numbering, step.edges);
     if (!why.empty()) return j;
     level.num_edges = static_cast<Index>(numbering.edges.size());
     h.vertex_order.resize(std::size_t{level.num_vertices} + level.num_edges, kInvalidIndex);

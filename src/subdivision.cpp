@@ -1,5 +1,7 @@
 // 1-to-4 triangle split (Loop 1987 connectivity; Lounsbery 1994 uses it for multiresolution analysis).
 
+#include "parallel.hpp"
+
 #include <rugosa/subdivision.hpp>
 
 #include <cassert>
@@ -21,18 +23,21 @@ SubdivisionStep subdivide_1to4(std::span<const Triangle> triangles, Index num_ve
   SubdivisionStep step;
   step.num_even = num_vertices;
   step.num_odd = num_edges;
-  step.triangles.reserve(std::size_t{4} * triangles.size());
-  for (Index f = 0; f < triangles.size(); ++f) {
-    const Triangle& t = triangles[f];
-    // m[k] is the odd vertex on edge k = (t[k], t[k+1]).
-    const Index m0 = step.num_even + face_edges[f][0];
-    const Index m1 = step.num_even + face_edges[f][1];
-    const Index m2 = step.num_even + face_edges[f][2];
-    step.triangles.push_back({t[0], m0, m2});
-    step.triangles.push_back({m0, t[1], m1});
-    step.triangles.push_back({m2, m1, t[2]});
-    step.triangles.push_back({m0, m1, m2});
-  }
+  step.triangles.resize(std::size_t{4} * triangles.size());
+  Triangle* out = step.triangles.data();
+  detail::for_two_halves(triangles.size(), std::size_t{1} << 16, [&](std::size_t first, std::size_t last) {
+    for (std::size_t f = first; f < last; ++f) {
+      const Triangle& t = triangles[f];
+      // m[k] is the odd vertex on edge k = (t[k], t[k+1]).
+      const Index m0 = num_vertices + face_edges[f][0];
+      const Index m1 = num_vertices + face_edges[f][1];
+      const Index m2 = num_vertices + face_edges[f][2];
+      out[4 * f] = {t[0], m0, m2};
+      out[4 * f + 1] = {m0, t[1], m1};
+      out[4 * f + 2] = {m2, m1, t[2]};
+      out[4 * f + 3] = {m0, m1, m2};
+    }
+  });
   return step;
 }
 

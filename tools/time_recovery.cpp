@@ -2,18 +2,20 @@
 // best time (the first call pays for fresh pages). For comparing two builds of the library, alternated,
 // beside bench_hierarchy. Not built by CMake; from the repository root:
 //   g++ -O3 -std=c++20 -DNDEBUG -Iinclude -I/usr/include/eigen3 tools/time_recovery.cpp \
-//       build-bench/src/librugosa.a -lfmt -pthread -o /tmp/time_recovery
-//   GLIBC_TUNABLES=glibc.malloc.hugetlb=1 /usr/bin/time /tmp/time_recovery shuf8.off
-// (the hugetlb tunable is what the CLI and the benchmarks set for themselves).
+//       build-bench/src/librugosa.a -lfmt -lz -pthread -o /tmp/time_recovery
+//   /usr/bin/time /tmp/time_recovery shuf8.off
+// It tunes the allocator as the CLI and the benchmarks do (rugosa::tune_memory).
 
 #include <rugosa/hierarchy.hpp>
 #include <rugosa/io.hpp>
+#include <rugosa/platform.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 
 int main(int argc, char** argv) {
+  rugosa::tune_memory(argv);
   if (argc != 2) {
     std::fprintf(stderr, "usage: time_recovery MESH\n");
     return 2;
