@@ -290,6 +290,7 @@ class Crawler {
     first_ = end_;
     crawl_turned_ = false;
     crawl_boundary_halves_ = 0;
+    pending_ = confirmed_ = 0;
     queued_ = 0;
     touched_vertices_.clear();
     fine_[seed].role = first_;
@@ -303,7 +304,7 @@ class Crawler {
       qi += n;
     }
     end_ = first_ + queued_;
-    if (!twins_agree(out)) return undo(out, queued_);
+    if (confirmed_ != pending_) return undo(out, queued_);
     boundary_halves_ += crawl_boundary_halves_;
     return true;
   }
@@ -363,20 +364,32 @@ class Crawler {
     out.faces[id] = {{A, B, C}, twins, kUnvisited};
     out.children[id] = {s.corner[2], s.corner[0], s.corner[1], c};
     out.odd[id] = t;
-    return true;
+    return twins_agree(out, id, s.slot);
   }
 
-  // The coarse faces of this crawl pair up on their edges: twins of twins are themselves, on the same two vertices.
-  bool twins_agree(const CoarseStep& out) const {
-    const LevelView coarse(const_cast<Face*>(out.faces.data()), end_);
-    for (Index h = 3 * first_; h < 3 * end_; ++h) {
-      const Index t = twin_of(coarse, h);
+  // The coarse faces of a crawl must pair up on their edges: the twin of a half-edge's twin is itself, on the
+  // same two vertices. Each pair is checked when the later of its two faces is settled (the other's is
+  // written then); a half-edge whose twin is in a later face is counted as pending, and each check confirms
+  // one (the twin of the half-edge checked, which is pending: two confirmed half-edges have different twins).
+  // All pairs agree when the crawl ends with as many confirmed as pending.
+  bool twins_agree(const CoarseStep& out, Index id, const std::array<std::uint8_t, 3>& slots) {
+    const Face& face = out.faces[id];
+    for (int k = 0; k < 3; ++k) {
+      const Index t = face.twin[k];
       if (t == kNoTwin) continue;
-      const Index u = t & ~kFlipped;
-      if (u < 3 * first_ || u >= 3 * end_ || twin_of(coarse, u) != (h | (t & kFlipped))) return false;
-      const Triangle &p = out.faces[h / 3].tri, &q = out.faces[u / 3].tri;
-      const Index a = p[h % 3], b = p[next_half(h) % 3], c = q[u % 3], d = q[next_half(u) % 3];
+      const Index other = (t & ~kFlipped) / 3;
+      if (other > id) {
+        ++pending_;
+        continue;
+      }
+      if (other < first_) return false;
+      const Face& q = out.faces[other];
+      const int slot = slots[k];
+      if (q.twin[slot] != ((3 * id + static_cast<Index>(k)) | (t & kFlipped))) return false;
+      const Index a = face.tri[k], b = face.tri[(k + 1) % 3], c = q.tri[slot],
+                  d = q.tri[slot == 2 ? 0 : slot + 1];
       if ((t & kFlipped) ? (a != c || b != d) : (a != d || b != c)) return false;
+      confirmed_ += other < id;
     }
     return true;
   }
@@ -432,6 +445,7 @@ class Crawler {
   Index first_ = 0;  // the first coarse face of the current crawl
   Index end_ = 0;    // the coarse faces made so far
   std::size_t boundary_halves_ = 0, crawl_boundary_halves_ = 0;  // coarse ones: of all crawls, of this one
+  std::size_t pending_ = 0, confirmed_ = 0;                      // coarse twins of this crawl (twins_agree)
   bool crawl_turned_ = false, turned_ = false;
 };
 
