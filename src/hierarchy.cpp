@@ -31,11 +31,12 @@
 #include <rugosa/topology.hpp>
 #include <rugosa/validation.hpp>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <atomic>
 #include <cassert>
-#include <fmt/format.h>
 #include <numeric>
+#include <thread>
 
 namespace rugosa {
 namespace {
@@ -472,6 +473,17 @@ std::vector<CoarseStep> coarsen_all(LevelView finest, const detail::LocalOrder& 
   components = 0;
   bool turned = false;
   LevelView level = finest;
+  // The first step's children (input faces) and odd vertices go to input ids on a second thread while the
+  // coarser levels are crawled: those crawls read neither (they read the first step's faces, in `order`'s
+  // vertex ids).
+  std::jthread first_in_input_ids;
+  auto first_to_input_ids = [&order](std::span<std::array<Index, 4>> children,
+                                     std::span<std::array<Index, 3>> odd) {
+    for (auto& four : children)
+      for (Index& f : four) f = order.face_at[f];
+    for (auto& three : odd)
+      for (Index& v : three) v = order.vertex_at[v];
+  };
   while (max_levels < 0 || static_cast<int>(steps.size()) < max_levels) {
     CoarseStep step;
     std::string why;
@@ -488,23 +500,28 @@ std::vector<CoarseStep> coarsen_all(LevelView finest, const detail::LocalOrder& 
     std::copy(facts.kind.begin(), facts.kind.end(), vstate.begin());
     steps.push_back(std::move(step));
     level = steps.back().faces;  // moving a step keeps its buffers
+    if (steps.size() == 1 && !order.empty()) {
+      const std::span<std::array<Index, 4>> children = steps[0].children;
+      const std::span<std::array<Index, 3>> odd = steps[0].odd;
+      if (children.size() < (std::size_t{1} << 14))
+        first_to_input_ids(children, odd);
+      else
+        first_in_input_ids = std::jthread(first_to_input_ids, children, odd);
+    }
   }
   if (fans_pass) *fans_pass = !steps.empty() && !turned && single_oriented_fans(steps.back().faces, facts);
-  if (!order.empty() && !steps.empty()) {
-    auto& children = steps[0].children;  // the first step's children are input faces
-    detail::for_two_halves(children.size(), Index{1} << 14, [&](std::size_t first, std::size_t last) {
-      for (std::size_t r = first; r < last; ++r)
-        for (Index& f : children[r]) f = order.face_at[f];
-    });
-    for (CoarseStep& step : steps)
+  if (first_in_input_ids.joinable()) first_in_input_ids.join();
+  if (!order.empty())
+    for (std::size_t j = 0; j < steps.size(); ++j) {
+      CoarseStep& step = steps[j];
       detail::for_two_halves(step.faces.size(), Index{1} << 14, [&](std::size_t first, std::size_t last) {
         for (std::size_t r = first; r < last; ++r)
           for (int k = 0; k < 3; ++k) {
             step.faces[r].tri[k] = order.vertex_at[step.faces[r].tri[k]];
-            step.odd[r][k] = order.vertex_at[step.odd[r][k]];
+            if (j > 0) step.odd[r][k] = order.vertex_at[step.odd[r][k]];
           }
       });
-  }
+    }
   return steps;
 }
 
