@@ -228,6 +228,48 @@ void survey(const LevelView& L, std::span<const Index> centres, Surroundings* ou
   }
 }
 
+// survey() for a batch whose walks all cross twins of the same orientation and none leaves the mesh, as in a
+// closed, consistently oriented mesh; false (and `out` unspecified) when one does not, for survey() to redo
+// the batch. The walks' state is then just a face and a slot: each step reads the twin of the slot after the
+// one it came in by (the half-edge that leaves the vertex), and needs none of cross()'s cases.
+bool survey_oriented(const LevelView& L, std::span<const Index> centres, Surroundings* out) {
+  constexpr std::array<std::uint8_t, 3> kNext = {1, 2, 0}, kPrev = {2, 0, 1};
+  std::array<std::array<Index, 3>, kBatch> at;  // the twin the walk crosses next
+  for (std::size_t i = 0; i < centres.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const Index t = L[centres[i]].twin[k];
+      if (t >= kFlipped) return false;  // kNoTwin, or flipped
+      __builtin_prefetch(&L[t / 3]);
+      at[i][k] = t;
+    }
+  for (std::size_t i = 0; i < centres.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const Index t = at[i][k], g = t / 3, e = t - 3 * g;
+      out[i].corner[k] = g;
+      out[i].apex[k] = L[g].tri[kPrev[e]];
+      const Index u = L[g].twin[kNext[e]];
+      if (u >= kFlipped) return false;
+      __builtin_prefetch(&L[u / 3]);
+      at[i][k] = u;
+    }
+  for (std::size_t i = 0; i < centres.size(); ++i) {
+    Surroundings& s = out[i];
+    for (int k = 0; k < 3; ++k) {
+      const Index u = at[i][k], x = u / 3;
+      const Index w = L[x].twin[kNext[u - 3 * x]];
+      if (w >= kFlipped) return false;
+      const Index across = w / 3;
+      __builtin_prefetch(&L[across]);  // settle() reads its role: one miss per face, overlapped
+      s.across[k] = across;
+      s.slot[k] = kNext[w - 3 * across];
+      s.left_at[k] = 0;
+      s.flipped[k] = false;
+    }
+    s.turned = false;
+  }
+  return true;
+}
+
 class Crawler {
  public:
   // `vstate` is scratch space of #V entries: facts.kind, all kUnclassified. Fine face f and vertex v are face
@@ -299,7 +341,8 @@ class Crawler {
     std::array<Surroundings, kBatch> batch;
     for (Index qi = 0; qi < queued_;) {
       const Index n = std::min(static_cast<Index>(kBatch), queued_ - qi);
-      survey(fine_, {queue_.data() + qi, n}, batch.data());
+      if (!survey_oriented(fine_, {queue_.data() + qi, n}, batch.data()))
+        survey(fine_, {queue_.data() + qi, n}, batch.data());
       for (Index i = 0; i < n; ++i)
         if (!settle(queue_[qi + i], batch[i], out)) return undo(out, qi + i);
       qi += n;
