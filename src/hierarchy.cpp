@@ -384,12 +384,12 @@ class Crawler {
     for (int k = 0; k < 3; ++k)
       if (!classify(t[k], kOdd)) return false;
     if (!classify(A, kEven) || !classify(B, kEven) || !classify(C, kEven)) return false;
-    std::array<Index, 3> twins;
+    std::array<Index, 3> twins, across;  // across: the coarse face of each twin
     for (int k = 0; k < 3; ++k) {
       // On the boundary: three faces (corner, centre, corner), and the walk leaves after the corner.
       if (vstate_[t[k]] & VertexFacts::kBoundary) {
         if (s.left_at[k] != 2) return false;
-        twins[k] = kNoTwin;
+        twins[k] = across[k] = kNoTwin;
         ++crawl_boundary_halves_;
         continue;
       }
@@ -402,13 +402,14 @@ class Crawler {
         queue_[queued_++] = s.across[k];
       }
       twins[k] = (3 * role + s.slot[k]) | (s.flipped[k] ? kFlipped : 0);
+      across[k] = role;
     }
     // Coarse half-edge k runs from corner k to k + 1 and holds odd vertex t[k]: its twin is the coarse half-edge
     // of the same odd vertex in the other coarse face.
     out.faces[id] = {{A, B, C}, twins, kUnvisited};
     out.children[id] = {s.corner[2], s.corner[0], s.corner[1], c};
     out.odd[id] = t;
-    return twins_agree(out, id, s.slot);
+    return twins_agree(out, id, across, s.slot);
   }
 
   // The coarse faces of a crawl must pair up on their edges: the twin of a half-edge's twin is itself, on the
@@ -416,12 +417,13 @@ class Crawler {
   // written then); a half-edge whose twin is in a later face is counted as pending, and each check confirms
   // one (the twin of the half-edge checked, which is pending: two confirmed half-edges have different twins).
   // All pairs agree when the crawl ends with as many confirmed as pending.
-  bool twins_agree(const CoarseStep& out, Index id, const std::array<std::uint8_t, 3>& slots) {
+  // `across` and `slots`: where the twins of coarse face id's half-edges are (kNoTwin: none).
+  bool twins_agree(const CoarseStep& out, Index id, const std::array<Index, 3>& across,
+                   const std::array<std::uint8_t, 3>& slots) {
     const Face& face = out.faces[id];
     for (int k = 0; k < 3; ++k) {
-      const Index t = face.twin[k];
-      if (t == kNoTwin) continue;
-      const Index other = (t & ~kFlipped) / 3;
+      const Index other = across[k], t = face.twin[k];
+      if (other == kNoTwin) continue;
       if (other > id) {
         ++pending_;
         continue;
