@@ -665,16 +665,17 @@ int build_canonical(SubdivisionHierarchy& h, const TriangleMesh& mesh, std::vect
         const Index r = canon_to_step[f];
         const Triangle& canon = level.triangles[f];
         const Triangle& rec = step.faces[r].tri;
+        // The canonical triangle is the recovered one turned, and maybe reflected: found from two corners.
+        const Index a0 = h.vertex_order[canon[0]], a1 = h.vertex_order[canon[1]];
+        const int s0 = rec[0] == a0 ? 0 : rec[1] == a0 ? 1 : 2;
+        const bool same_turn = rec[s0 == 2 ? 0 : s0 + 1] == a1;
         for (int k = 0; k < 3; ++k) {
-          // The canonical corner k may be any corner of the recovered triangle (rotation or reflection).
-          const Index a = h.vertex_order[canon[k]], b = h.vertex_order[canon[(k + 1) % 3]];
-          int slot = -1;
-          for (int s = 0; s < 3; ++s) {
-            if (rec[s] == a) next[4 * f + k] = step.children[r][s];
-            const Index p = rec[s], q = rec[(s + 1) % 3];
-            if ((p == a && q == b) || (p == b && q == a)) slot = s;
-          }
-          assert(slot >= 0);
+          const int s = same_turn ? (s0 + k) % 3 : (s0 + 3 - k) % 3;  // rec[s] is canonical corner k
+          next[4 * f + k] = step.children[r][s];
+          // Canonical edge k, from corner k to k + 1: the recovered edge from rec[s] on, or the one into it.
+          const int slot = same_turn ? s : (s + 2) % 3;
+          assert(rec[s] == h.vertex_order[canon[k]]);
+          assert(rec[same_turn ? (s + 1) % 3 : slot] == h.vertex_order[canon[(k + 1) % 3]]);
           const Index odd = step.odd[r][slot];
           const Index id = level.num_vertices + numbering.face_edges[f][k];
           std::atomic_ref<Index>(h.vertex_order[id]).store(odd, std::memory_order_relaxed);
