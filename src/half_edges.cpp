@@ -3,15 +3,20 @@
 //
 // Matching is the part that computes: about 6 half-edges per bucket, whose sizes vary from one vertex to the
 // next, so that the plain kernel's loops mispredict a branch or two per bucket. The AVX-512 kernel loads a
-// whole bucket (up to 16 half-edges) into one register and finds every half-edge's earlier equal with one
-// conflict-detection instruction (vpconflictd), then writes both twins of each pair with two masked scatters:
-// no branch depends on the bucket's contents. Measured in docs/benchmarks.md.
+// whole bucket (up to 16 half-edges) into one register and finds each half-edge's partner with two
+// conflict-detection instructions (vpconflictd: the earlier lanes with the same key, then the later ones),
+// then stores the bucket's twins at its own slots with one masked store, for each half-edge to fetch from its
+// slot afterwards: no branch depends on the bucket's contents, and no write goes to a scattered place (the
+// scattered writes cost the first version, with two masked scatters, twice its arithmetic). The plain kernel
+// writes each twin at its half-edge. Measured in docs/benchmarks.md.
 
 #include "half_edges.hpp"
 
 #include <algorithm>
 #include <cassert>
 #include <memory>
+#include <numeric>
+#include <vector>
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
@@ -26,6 +31,7 @@ struct Keyed {
   Index half;  // half-edge id, | kSameWay when it runs from hi to the bucket's vertex
 };
 static_assert(sizeof(Keyed) == 8);
+constexpr Index kNoTwin = kInvalidIndex;
 
 // Twins of the two half-edges a and b of one edge (ids with their kSameWay bits as keyed).
 inline void write_pair(std::span<Index> twins, Index a, Index b) {
@@ -83,47 +89,79 @@ constexpr Index kSimdBucket = 16;
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
-// Buckets [v0, v1) with AVX-512 F and CD; buckets of more than 16 half-edges go to the plain kernel.
-[[gnu::target("avx512f,avx512cd")]] void match_avx512(Keyed* keys, const Index* offsets, Index v0, Index v1,
-                                                      std::span<Index> twins, std::array<Index, 2>& crowded) {
+// One bucket of n half-edges with the plain kernel, its twins written at the bucket's own slots (out[i] for
+// keys[i]; kNoTwin: none), for the AVX-512 kernel's buckets of more than 16.
+void match_in_slots(const Keyed* keys, Index n, Index* out, Index v, std::array<Index, 2>& crowded) {
+  std::vector<Index> sorted(n);  // positions, by key
+  std::iota(sorted.begin(), sorted.end(), Index{0});
+  std::sort(sorted.begin(), sorted.end(), [&](Index a, Index b) { return keys[a].hi < keys[b].hi; });
+  auto twin = [&](Index mine, Index theirs) {
+    const Index a = keys[mine].half, b = keys[theirs].half;
+    return (b & ~kSameWay) | ((a ^ b) & kSameWay ? 0 : kSameWay);
+  };
+  for (auto run = sorted.begin(); run != sorted.end();) {
+    auto run_end = run + 1;
+    while (run_end != sorted.end() && keys[*run_end].hi == keys[*run].hi) ++run_end;
+    for (auto i = run; i != run_end; ++i) out[*i] = kNoTwin;
+    if (run_end - run == 2) {
+      out[run[0]] = twin(run[0], run[1]);
+      out[run[1]] = twin(run[1], run[0]);
+    } else if (run_end - run > 2 && crowded[0] == kInvalidIndex) {
+      crowded = {v, keys[*run].hi};
+    }
+    run = run_end;
+  }
+}
+
+// Buckets [v0, v1) with AVX-512 F and CD: as match_portable, but each bucket's twins are written at its own
+// slots (out[s] for keys[s]; kNoTwin: none), with one masked store: in order, where writing each twin at its
+// half-edge would be a scattered write.
+[[gnu::target("avx512f,avx512cd")]] void match_avx512(const Keyed* keys, const Index* offsets, Index v0,
+                                                      Index v1, Index* out, std::array<Index, 2>& crowded) {
   const __m512i lanes = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i reversed = _mm512_sub_epi32(_mm512_set1_epi32(15), lanes);
   // Unused lanes get distinct keys above any vertex id (ids stay below kSameWay).
   const __m512i unused = _mm512_or_si512(lanes, _mm512_set1_epi32(static_cast<int>(kSameWay)));
   const __m512i even = _mm512_slli_epi32(lanes, 1), odd = _mm512_add_epi32(even, _mm512_set1_epi32(1));
   const __m512i same_way = _mm512_set1_epi32(static_cast<int>(kSameWay));
-  const __m512i thirty_one = _mm512_set1_epi32(31);
-  Index* out = twins.data();
+  const __m512i no_twin = _mm512_set1_epi32(static_cast<int>(kNoTwin));
+  const __m512i thirty_one = _mm512_set1_epi32(31), sixteen = _mm512_set1_epi32(16);
   for (Index v = v0; v < v1; ++v) {
     const Index offset = offsets[v], n = offsets[v + 1] - offset;
     if (n > kSimdBucket) {
-      match_portable(keys, offsets, v, v + 1, twins, crowded);
+      match_in_slots(keys + offset, n, out + offset, v, crowded);
       continue;
     }
     const auto used = static_cast<__mmask16>((1u << n) - 1);
-    // Masked loads: nothing is read past the bucket's end.
+    // Masked loads and store: nothing is read or written past the bucket's end.
     const __m512i a = _mm512_maskz_loadu_epi64(static_cast<__mmask8>(used), keys + offset);
     const __m512i b = _mm512_maskz_loadu_epi64(static_cast<__mmask8>(used >> 8), keys + offset + 8);
     const __m512i hi = _mm512_mask_blend_epi32(used, unused, _mm512_permutex2var_epi32(a, even, b));
     const __m512i half = _mm512_permutex2var_epi32(a, odd, b);
-    // Lane i's bit j: lane j < i has the same key. A lane with one such bit is the second of a pair; with
-    // more, its edge is crowded.
+    // Lane i's bit j: lane j < i has the same key (vpconflictd); in `later`, lane 15 - j > i has it (the same
+    // on the lanes reversed). One such lane in all: a partner; more: a crowded edge.
     const __m512i earlier = _mm512_conflict_epi32(hi);
-    const __mmask16 second = _mm512_test_epi32_mask(earlier, earlier);
-    const __m512i lowest = _mm512_and_si512(earlier, _mm512_sub_epi32(_mm512_setzero_si512(), earlier));
-    if (const __mmask16 more = _mm512_mask_cmpneq_epi32_mask(second, lowest, earlier); more != 0) {
+    const __m512i later =
+        _mm512_permutexvar_epi32(reversed, _mm512_conflict_epi32(_mm512_permutexvar_epi32(reversed, hi)));
+    const __m512i both = _mm512_or_si512(earlier, later);
+    const __mmask16 paired = _mm512_test_epi32_mask(both, both);
+    const __m512i lowest = _mm512_and_si512(both, _mm512_sub_epi32(_mm512_setzero_si512(), both));
+    if (const __mmask16 more = _mm512_mask_cmpneq_epi32_mask(paired, lowest, both); more != 0) {
       if (crowded[0] == kInvalidIndex)
         crowded = {v, keys[offset + static_cast<Index>(__builtin_ctz(more))].hi};
       continue;
     }
+    const __mmask16 second = _mm512_test_epi32_mask(earlier, earlier);
+    // The partner's lane: j for the earlier one's bit j, 15 - j for the later one's.
+    const __m512i from_earlier = _mm512_sub_epi32(thirty_one, _mm512_lzcnt_epi32(earlier));
+    const __m512i from_later = _mm512_sub_epi32(_mm512_lzcnt_epi32(later), sixteen);
     const __m512i partner =
-        _mm512_permutexvar_epi32(_mm512_sub_epi32(thirty_one, _mm512_lzcnt_epi32(earlier)), half);
+        _mm512_permutexvar_epi32(_mm512_mask_blend_epi32(second, from_later, from_earlier), half);
     const __m512i flag = _mm512_andnot_si512(_mm512_xor_si512(half, partner), same_way);
-    const __m512i mine = _mm512_andnot_si512(same_way, half), theirs = _mm512_andnot_si512(same_way, partner);
-    _mm512_mask_i32scatter_epi32(out, second, mine, _mm512_or_si512(theirs, flag), 4);
-    _mm512_mask_i32scatter_epi32(out, second, theirs, _mm512_or_si512(mine, flag), 4);
+    const __m512i twin = _mm512_or_si512(_mm512_andnot_si512(same_way, partner), flag);
+    _mm512_mask_storeu_epi32(out + offset, used, _mm512_mask_blend_epi32(paired, no_twin, twin));
   }
 }
-
 #pragma GCC diagnostic pop
 
 bool cpu_has_avx512() {
@@ -181,27 +219,55 @@ CrowdedEdges pair_half_edges(std::span<const Triangle> tris, Index nv, std::span
     sum += std::exchange(c1.bucket, sum);
   }
   offsets[nv] = sum;
+#ifdef RUGOSA_PAIRING_AVX512
+  const bool simd = kernel == PairingKernel::fastest && cpu_has_avx512();
+#else
+  const bool simd = false;
+  (void)kernel;
+#endif
+  // With the AVX-512 kernel, twins[h] holds half-edge h's slot until the matching is done.
   const auto keys = std::make_unique_for_overwrite<Keyed[]>(sum);
-  run_two_parts(parallel, [&](int part) {
+  auto place = [&]<bool kKeepSlots>(int part) {
     Count* c = counts[part].data();
     const auto [first, last] = faces_of(part);
     for (Index f = first; f < last; ++f)
       for (int k = 0; k < 3; ++k) {
-        const Index a = tris[f][k], b = tris[f][(k + 1) % 3];
-        keys[c[std::min(a, b)].bucket++] = {std::max(a, b),
-                                            (3 * f + static_cast<Index>(k)) | (a > b ? kSameWay : 0)};
+        const Index a = tris[f][k], b = tris[f][(k + 1) % 3], h = 3 * f + static_cast<Index>(k);
+        const Index slot = c[std::min(a, b)].bucket++;
+        keys[slot] = {std::max(a, b), h | (a > b ? kSameWay : 0)};
+        if constexpr (kKeepSlots) twins[h] = slot;
       }
-  });
+  };
+  run_two_parts(parallel,
+                [&](int part) { simd ? place.operator()<true>(part) : place.operator()<false>(part); });
   std::array<std::vector<Count>, 2>().swap(counts);
   const Index split = parallel ? nv / 2 : nv;
-  auto match = match_portable;
+  auto vertices_of = [&](int part) {
+    return std::array<Index, 2>{part == 0 ? 0 : split, part == 0 ? split : nv};
+  };
 #ifdef RUGOSA_PAIRING_AVX512
-  if (kernel == PairingKernel::fastest && cpu_has_avx512()) match = match_avx512;
-#else
-  (void)kernel;
+  if (simd) {
+    // Each bucket's twins are written at its own slots, then each half-edge takes its twin from its slot:
+    // reads in face order from nearby slots, where the kernel's scattered writes of each twin at its
+    // half-edge stalled.
+    const auto twin_at = std::make_unique_for_overwrite<Index[]>(sum);
+    run_two_parts(parallel, [&](int part) {
+      const auto [v0, v1] = vertices_of(part);
+      match_avx512(keys.get(), offsets.data(), v0, v1, twin_at.get(), crowded[part]);
+    });
+    for_two_halves(twins.size(), std::size_t{1} << 16, [&](std::size_t first, std::size_t last) {
+      for (std::size_t h = first; h < last; ++h) twins[h] = twin_at[twins[h]];
+    });
+    return crowded;
+  }
 #endif
+  for_two_halves(twins.size(), std::size_t{1} << 16, [&](std::size_t first, std::size_t last) {
+    std::fill(twins.begin() + static_cast<std::ptrdiff_t>(first),
+              twins.begin() + static_cast<std::ptrdiff_t>(last), kNoTwin);
+  });
   run_two_parts(parallel, [&](int part) {
-    match(keys.get(), offsets.data(), part == 0 ? 0 : split, part == 0 ? split : nv, twins, crowded[part]);
+    const auto [v0, v1] = vertices_of(part);
+    match_portable(keys.get(), offsets.data(), v0, v1, twins, crowded[part]);
   });
   return crowded;
 }

@@ -48,7 +48,7 @@ enum class PairingKernel { fastest, portable };
 
 /// Half-edge h = 3 f + k runs from tris[f][k] to tris[f][(k + 1) % 3]. Writes twins[h] = t and twins[t] = h
 /// for the two half-edges of every edge that has exactly two, with kSameWay or-ed into the value when they
-/// run the same way (their faces disagree on orientation); leaves twins[h] as it was for boundary half-edges.
+/// run the same way (their faces disagree on orientation), and twins[h] = kInvalidIndex for a boundary one.
 /// Counts the corners at every vertex into corners_at (size nv). Returns, for each half of the vertex range,
 /// an edge {lo, hi} with more than two half-edges, or {kInvalidIndex, kInvalidIndex}; when there is one,
 /// `twins` is unspecified. Runs on two threads for large meshes. \pre every index < nv, no face repeats a

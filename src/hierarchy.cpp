@@ -87,10 +87,7 @@ Faces input_faces(std::span<const Triangle> tris, Index nv, VertexFacts& facts, 
   // The twins first, on their own, and the faces after the pairing has freed its buckets: the faces then take
   // the buckets' memory instead of fresh pages (about 20 bytes a face less at the peak than faces and buckets
   // side by side), for one more sequential pass.
-  auto twins = std::make_unique_for_overwrite<Index[]>(std::size_t{3} * nf);
-  detail::for_two_halves(nf, kMinParallel, [&](std::size_t first, std::size_t last) {
-    std::fill(twins.get() + 3 * first, twins.get() + 3 * last, kNoTwin);
-  });
+  auto twins = std::make_unique_for_overwrite<Index[]>(std::size_t{3} * nf);  // the pairing writes each one
   const detail::CrowdedEdges crowded =
       detail::pair_half_edges(tris, nv, facts.faces, {twins.get(), std::size_t{3} * nf});
   if (detail::any_crowded(crowded)) return {};

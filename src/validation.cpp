@@ -64,7 +64,7 @@ bool clearly_manifold(const TriangleMesh& mesh) {
   if (nf > kMaxPairedFaces || !proper_faces(mesh.triangles, nv)) return false;
   for (const Vec3& p : mesh.positions)
     if (!p.allFinite()) return false;
-  std::vector<Index> twin(std::size_t{3} * nf, kInvalidIndex), corners_at(nv);
+  std::vector<Index> twin(std::size_t{3} * nf), corners_at(nv);
   if (any_crowded(pair_half_edges(mesh.triangles, nv, corners_at, twin))) return false;
   return single_oriented_fans(
       3 * nf, nv, corners_at, [&](Index h) { return twin[h]; }, [&](Index h) { return mesh.triangles[h / 3][h % 3]; },

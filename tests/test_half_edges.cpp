@@ -55,7 +55,8 @@ void expect_kernels_match_reference(const TriangleMesh& m, const std::string& na
   for (const auto kernel : {detail::PairingKernel::portable, detail::PairingKernel::fastest}) {
     const std::string label =
         name + (kernel == detail::PairingKernel::portable ? " (portable)" : " (fastest)");
-    std::vector<Index> twins(3 * m.num_faces(), kInvalidIndex), corners_at(m.num_vertices());
+    // Not kInvalidIndex: the pairing must write every twin, a boundary half-edge's too.
+    std::vector<Index> twins(3 * m.num_faces(), 12345), corners_at(m.num_vertices());
     const detail::CrowdedEdges crowded =
         detail::pair_half_edges(m.triangles, m.num_vertices(), corners_at, twins, kernel);
     EXPECT_EQ(detail::any_crowded(crowded), want.crowded) << label;
