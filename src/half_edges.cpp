@@ -33,19 +33,45 @@ struct Keyed {
 static_assert(sizeof(Keyed) == 8);
 constexpr Index kNoTwin = kInvalidIndex;
 
-// Twins of the two half-edges a and b of one edge (ids with their kSameWay bits as keyed).
+// The twin of half-edge `mine` when `theirs` is its partner (ids with their kSameWay bits as keyed): theirs,
+// with kSameWay when both run the same way.
+inline Index twin_value(Index mine, Index theirs) {
+  return (theirs & ~kSameWay) | ((mine ^ theirs) & kSameWay ? 0 : kSameWay);
+}
+
+// Twins of the two half-edges a and b of one edge.
 inline void write_pair(std::span<Index> twins, Index a, Index b) {
-  const Index same_way = (a ^ b) & kSameWay ? 0 : kSameWay;
-  twins[a & ~kSameWay] = (b & ~kSameWay) | same_way;
-  twins[b & ~kSameWay] = (a & ~kSameWay) | same_way;
+  twins[a & ~kSameWay] = twin_value(a, b);
+  twins[b & ~kSameWay] = twin_value(b, a);
+}
+
+// A large bucket (at a vertex of high valence), by a sort: its twins written at its own slots (out[i] for
+// keys[i]; kNoTwin: none). The first crowded edge found goes to `crowded` if that is unset.
+void match_by_sort(const Keyed* keys, Index n, Index* out, Index v, std::array<Index, 2>& crowded) {
+  std::vector<Index> sorted(n);  // positions, by key
+  std::iota(sorted.begin(), sorted.end(), Index{0});
+  std::sort(sorted.begin(), sorted.end(), [&](Index a, Index b) { return keys[a].hi < keys[b].hi; });
+  for (auto run = sorted.begin(); run != sorted.end();) {
+    auto run_end = run + 1;
+    while (run_end != sorted.end() && keys[*run_end].hi == keys[*run].hi) ++run_end;
+    for (auto i = run; i != run_end; ++i) out[*i] = kNoTwin;
+    if (run_end - run == 2) {
+      out[run[0]] = twin_value(keys[run[0]].half, keys[run[1]].half);
+      out[run[1]] = twin_value(keys[run[1]].half, keys[run[0]].half);
+    } else if (run_end - run > 2 && crowded[0] == kInvalidIndex) {
+      crowded = {v, keys[*run].hi};
+    }
+    run = run_end;
+  }
 }
 
 // Buckets [v0, v1) with the plain kernel; the first crowded edge found goes to `crowded` if that is unset.
-void match_portable(Keyed* keys, const Index* offsets, Index v0, Index v1, std::span<Index> twins,
+void match_portable(const Keyed* keys, const Index* offsets, Index v0, Index v1, std::span<Index> twins,
                     std::array<Index, 2>& crowded) {
   constexpr std::ptrdiff_t kSmallBucket = 12;
+  std::vector<Index> large;  // a large bucket's twins, by slot
   for (Index v = v0; v < v1; ++v) {
-    Keyed* first = keys + offsets[v];
+    const Keyed* first = keys + offsets[v];
     const std::ptrdiff_t n = offsets[v + 1] - offsets[v];
     if (n <= kSmallBucket) {
       // Each half-edge looks for a partner after it among the bucket's: a fixed pattern of comparisons, where
@@ -67,18 +93,10 @@ void match_portable(Keyed* keys, const Index* offsets, Index v0, Index v1, std::
       }
       continue;
     }
-    // A large bucket (at a vertex of high valence) is sorted.
-    std::sort(first, first + n, [](const Keyed& a, const Keyed& b) { return a.hi < b.hi; });
-    for (Keyed *run = first, *last = first + n; run != last;) {
-      Keyed* run_end = run + 1;
-      while (run_end != last && run_end->hi == run->hi) ++run_end;
-      if (run_end - run == 2) {
-        write_pair(twins, run[0].half, run[1].half);
-      } else if (run_end - run > 2 && crowded[0] == kInvalidIndex) {
-        crowded = {v, run->hi};
-      }
-      run = run_end;
-    }
+    large.resize(static_cast<std::size_t>(n));
+    match_by_sort(first, static_cast<Index>(n), large.data(), v, crowded);
+    for (std::ptrdiff_t i = 0; i < n; ++i)
+      twins[first[i].half & ~kSameWay] = large[static_cast<std::size_t>(i)];
   }
 }
 
@@ -88,30 +106,6 @@ constexpr Index kSimdBucket = 16;
 // GCC 12's intrinsics make "undefined" registers by self-initialisation: -Wmaybe-uninitialized flags it.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-
-// One bucket of n half-edges with the plain kernel, its twins written at the bucket's own slots (out[i] for
-// keys[i]; kNoTwin: none), for the AVX-512 kernel's buckets of more than 16.
-void match_in_slots(const Keyed* keys, Index n, Index* out, Index v, std::array<Index, 2>& crowded) {
-  std::vector<Index> sorted(n);  // positions, by key
-  std::iota(sorted.begin(), sorted.end(), Index{0});
-  std::sort(sorted.begin(), sorted.end(), [&](Index a, Index b) { return keys[a].hi < keys[b].hi; });
-  auto twin = [&](Index mine, Index theirs) {
-    const Index a = keys[mine].half, b = keys[theirs].half;
-    return (b & ~kSameWay) | ((a ^ b) & kSameWay ? 0 : kSameWay);
-  };
-  for (auto run = sorted.begin(); run != sorted.end();) {
-    auto run_end = run + 1;
-    while (run_end != sorted.end() && keys[*run_end].hi == keys[*run].hi) ++run_end;
-    for (auto i = run; i != run_end; ++i) out[*i] = kNoTwin;
-    if (run_end - run == 2) {
-      out[run[0]] = twin(run[0], run[1]);
-      out[run[1]] = twin(run[1], run[0]);
-    } else if (run_end - run > 2 && crowded[0] == kInvalidIndex) {
-      crowded = {v, keys[*run].hi};
-    }
-    run = run_end;
-  }
-}
 
 // Buckets [v0, v1) with AVX-512 F and CD: as match_portable, but each bucket's twins are written at its own
 // slots (out[s] for keys[s]; kNoTwin: none), with one masked store: in order, where writing each twin at its
@@ -129,7 +123,7 @@ void match_in_slots(const Keyed* keys, Index n, Index* out, Index v, std::array<
   for (Index v = v0; v < v1; ++v) {
     const Index offset = offsets[v], n = offsets[v + 1] - offset;
     if (n > kSimdBucket) {
-      match_in_slots(keys + offset, n, out + offset, v, crowded);
+      match_by_sort(keys + offset, n, out + offset, v, crowded);
       continue;
     }
     const auto used = static_cast<__mmask16>((1u << n) - 1);
