@@ -3,8 +3,8 @@
 // MeshTopology (hierarchy recovery, the manifold check): half-edges are bucketed on their smaller endpoint (a
 // counting sort, each half of the faces by its own thread), and in each bucket (about 6 entries) every
 // half-edge finds its partner by comparing with all the others (a large bucket is sorted instead), each half
-// of the vertex range by its own thread (half_edges.cpp). Memory while pairing: 8 bytes per half-edge and 20
-// per vertex, nothing kept.
+// of the vertex range by its own thread (half_edges.cpp). Memory while pairing: 8 bytes per half-edge (12 with
+// the AVX-512 kernel, which stores each bucket's twins at its slots first) and 20 per vertex, nothing kept.
 
 #include "parallel.hpp"
 
