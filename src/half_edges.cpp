@@ -249,6 +249,7 @@ CrowdedEdges pair_half_edges(std::span<const Triangle> tris, Index nv, std::span
       const auto [v0, v1] = vertices_of(part);
       match_avx512(keys.get(), offsets.data(), v0, v1, twin_at.get(), crowded[part]);
     });
+    if (any_crowded(crowded)) return crowded;  // a crowded bucket stored no twins: nothing to fetch
     for_two_halves(twins.size(), std::size_t{1} << 16, [&](std::size_t first, std::size_t last) {
       for (std::size_t h = first; h < last; ++h) twins[h] = twin_at[twins[h]];
     });
