@@ -62,8 +62,8 @@ void wavelet_measures_all_levels(benchmark::State& state) {
       const WaveletEdgeMeasures w =
           wavelet_edge_measures(d.levels[j], d.topology[j], d.decomposition.coefficients[j], d.scale);
       const std::span<const double> edge[] = {w.norm, w.log_norm, w.angle_half, w.angle_full};
-      for (const std::vector<double>& vertex : edge_to_vertex_means(d.topology[j], edge))
-        benchmark::DoNotOptimize(normalize_min_max(vertex).data());
+      const std::vector<std::vector<double>> vertex = edge_to_vertex_means(d.topology[j], edge);
+      benchmark::DoNotOptimize(normalize_each_min_max(vertex).front().data());
     }
   }
 }

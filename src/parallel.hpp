@@ -3,6 +3,8 @@
 // in two parts, the second on its own thread. Small inputs stay on the calling thread, where a thread start
 // (tens of microseconds) would cost more than it saves.
 
+#include <array>
+#include <barrier>
 #include <cstdint>
 #include <exception>
 #include <memory>
@@ -38,6 +40,33 @@ void run_two_parts(bool parallel, Part&& part) {
   }
   second.join();
   if (second_error) std::rethrow_exception(second_error);
+}
+
+/// Calls step(0) and step(1) for each step in turn, every step after both parts of the one before. With
+/// `parallel`, the two parts run on two threads that wait for each other between steps: one thread start for
+/// all the steps. A step that throws skips that part's later steps; the first exception is rethrown after
+/// both ended.
+template <typename... Steps>
+void run_two_parts_in_steps(bool parallel, Steps&&... steps) {
+  if (!parallel) {
+    ((steps(0), steps(1)), ...);
+    return;
+  }
+  std::barrier sync(2);
+  std::array<std::exception_ptr, 2> errors;
+  run_two_parts(true, [&](int part) {
+    auto run = [&](auto& step) {
+      if (!errors[part]) try {
+          step(part);
+        } catch (...) {
+          errors[part] = std::current_exception();
+        }
+      sync.arrive_and_wait();  // also after a failure, so that the other part never waits forever
+    };
+    (run(steps), ...);
+  });
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
 }
 
 /// Calls body(first, last) on the two halves of [0, n), concurrently when n >= min_parallel.

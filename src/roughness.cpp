@@ -20,6 +20,7 @@ namespace rugosa {
 
 namespace {
 constexpr std::size_t kMinParallel = 1 << 15;  // below this many items a thread costs more than it saves
+constexpr std::size_t kMinParallelSteps = 1 << 14;  // the same for several steps on one thread start
 constexpr const char* kNames[] = {"norm", "log_norm", "angle_half", "angle_full", "kmin", "kmax",
                                   "curvature_deviation", "smoothing_difference"};
 
@@ -117,6 +118,22 @@ void divide_by_valence(const Index* __restrict offsets, std::size_t count, doubl
     sum[v] = valence > 0 ? mean : sum[v];
   }
 }
+
+// Two doubles side by side, added lane by lane (each lane's sum has the bits of a scalar sum).
+using Pair = double __attribute__((vector_size(16)));
+
+// The same for two lists whose sums lie side by side (sums[2 v], sums[2 v + 1]), into two arrays.
+RUGOSA_WIDE_VECTORS
+void pair_sums_to_means(const Index* __restrict offsets, std::size_t count, const double* __restrict sums,
+                        double* __restrict mean0, double* __restrict mean1) {
+  for (std::size_t v = 0; v < count; ++v) {
+    const Index valence = offsets[v + 1] - offsets[v];
+    const double s0 = sums[2 * v], s1 = sums[2 * v + 1];
+    const double m0 = s0 / static_cast<double>(valence), m1 = s1 / static_cast<double>(valence);
+    mean0[v] = valence > 0 ? m0 : s0;
+    mean1[v] = valence > 0 ? m1 : s1;
+  }
+}
 }  // namespace
 
 const char* measure_name(Measure m) { return kNames[static_cast<int>(m)]; }
@@ -148,19 +165,23 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
   std::array<bool, 4> wanted{};  // in Measure order: norm, log_norm, angle_half, angle_full
   for (int i = 0; i < 4; ++i)
     wanted[i] = only.empty() || std::find(only.begin(), only.end(), static_cast<Measure>(i)) != only.end();
-  detail::run_two_parts(n >= kMinParallel, [&](int part) {  // the outputs are zeroed on both threads
-    for (int i = 2 * part; i < 2 * part + 2; ++i)
-      if (wanted[i]) outputs[i]->resize(n);
-  });
   if (n == 0) return m;
   // Unit face normals (each face serves three edges), flat, and a zero one after them that stands for the
-  // missing face of a boundary edge.
+  // missing face of a boundary edge. Not zeroed first: every entry is written (at 327k faces, 7.9 MB less).
   static_assert(sizeof(Triangle) == 3 * sizeof(Index) && sizeof(Vec3) == 3 * sizeof(double));
   const std::size_t nf = level.num_faces();
-  // Not zeroed first: every entry is written (at 327k faces, a memset of 7.9 MB less).
   const auto face_normals = std::make_unique_for_overwrite<double[]>(3 * (nf + 1));
   std::fill(face_normals.get() + 3 * nf, face_normals.get() + 3 * (nf + 1), 0.0);
-  detail::for_two_halves(nf, kMinParallel, [&](std::size_t first, std::size_t last) {
+  auto half = [](std::size_t count, int part) {
+    return std::pair{part == 0 ? 0 : count / 2, part == 0 ? count / 2 : count};
+  };
+  // Three steps, each split in two parts; one thread start for all three.
+  auto zero_outputs = [&](int part) {
+    for (int i = 2 * part; i < 2 * part + 2; ++i)
+      if (wanted[i]) outputs[i]->resize(n);
+  };
+  auto normals = [&](int part) {
+    const auto [first, last] = half(nf, part);
     constexpr std::size_t kBlock = 256;  // the corners of a block's faces are fetched before the arithmetic
     for (std::size_t begin = first; begin < last; begin += kBlock) {
       const std::size_t count = std::min(begin + kBlock, last) - begin;
@@ -169,8 +190,9 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
       unit_face_normals(count, level.triangles[begin].data(), level.positions.front().data(),
                         face_normals.get() + 3 * begin);
     }
-  });
-  detail::for_two_halves(n, kMinParallel, [&](std::size_t first, std::size_t last) {
+  };
+  auto measures = [&](int part) {
+    const auto [first, last] = half(n, part);
     // In blocks that stay in the first-level cache: the faces of the block's edges (their normals fetched on the
     // way: they lie far apart), the coefficient's components along and across the edge normal, the measures.
     constexpr std::size_t kBlock = 512;
@@ -193,7 +215,8 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
       finish_edge_measures(count, 1.0 / length_scale, stretch / length_scale, 1e-12 * length_scale, out[0], out[1],
                            out[2], out[3]);
     }
-  });
+  };
+  detail::run_two_parts_in_steps(n >= kMinParallelSteps, zero_outputs, normals, measures);
   return m;
 }
 
@@ -234,36 +257,49 @@ std::vector<std::vector<double>> edge_to_vertex_means(const MeshTopology& topo,
     if (v.size() != topo.num_edges())
       throw InvalidArgument(fmt::format("{} edge values for {} edges", v.size(), topo.num_edges()));
   std::vector<std::vector<double>> out(values.size());
-  // Each edge adds its value to both ends, in edge order: the reads are sequential, the smaller ends nearly so,
-  // and each vertex sums its edges in the order of its list (vertex_edges is in edge order), as a gather would.
-  // One thread per half of the value lists.
-  const std::size_t half = (values.size() + 1) / 2;
-  detail::run_two_parts(topo.num_edges() >= kMinParallel && values.size() > 1, [&](int part) {
-    const std::size_t first = part == 0 ? 0 : half, last = part == 0 ? half : values.size();
-    for (std::size_t i = first; i < last; ++i) out[i].assign(topo.num_vertices(), 0.0);
-    auto add_to_both_ends = [&](auto add) {
-      for (std::size_t e = 0; e < topo.edges.size(); ++e) {
-        const auto [a, b] = topo.edges[e];
-        add(a, e);
-        if (b != a) add(b, e);  // a degenerate face's edge is on its vertex's list once
+  // Each edge adds its value to both ends, in edge order, so that each vertex sums its edges in the order of
+  // its list (vertex_edges is in edge order), as a gather would. The smaller end's sum is carried in a
+  // register through its run of edges (edges come in runs of one smaller end): read at the run's start,
+  // stored at its end, so that the order of the additions is the same, and the next edge does not wait for
+  // the last one's store. Two lists per pass over the edges, their sums side by side (one cache line for both
+  // at the larger end, which is read at random); one thread per half of the lists.
+  const std::size_t nv = topo.num_vertices(), ne = topo.edges.size(), half = (values.size() + 1) / 2;
+  auto add_to_both_ends = [&]<typename T>(T* sums, auto value_of) {
+    if (ne == 0) return;
+    Index run = topo.edges[0][0];
+    T carried = sums[run];
+    for (std::size_t e = 0; e < ne; ++e) {
+      const auto [a, b] = topo.edges[e];
+      const T x = value_of(e);
+      if (a != run) {
+        sums[run] = carried;
+        run = a;
+        carried = sums[run];
       }
-    };
-    for (std::size_t i = first; i < last; i += 2) {  // two lists per pass over the edges
+      carried += x;
+      if (b != a) sums[b] += x;  // a degenerate face's edge is on its vertex's list once
+    }
+    sums[run] = carried;
+  };
+  detail::run_two_parts(ne >= kMinParallelSteps && values.size() > 1, [&](int part) {
+    const std::size_t first = part == 0 ? 0 : half, last = part == 0 ? half : values.size();
+    std::unique_ptr<Pair[]> pairs;
+    for (std::size_t i = first; i < last; i += 2) {
       const double* in0 = values[i].data();
-      double* sum0 = out[i].data();
+      out[i].resize(nv);
       if (i + 1 < last) {
         const double* in1 = values[i + 1].data();
-        double* sum1 = out[i + 1].data();
-        add_to_both_ends([&](Index v, std::size_t e) {
-          sum0[v] += in0[e];
-          sum1[v] += in1[e];
-        });
+        out[i + 1].resize(nv);
+        if (!pairs) pairs = std::make_unique_for_overwrite<Pair[]>(nv);
+        std::fill(pairs.get(), pairs.get() + nv, Pair{0.0, 0.0});
+        add_to_both_ends(pairs.get(), [&](std::size_t e) { return Pair{in0[e], in1[e]}; });
+        pair_sums_to_means(topo.vertex_edge_offsets.data(), nv, reinterpret_cast<const double*>(pairs.get()),
+                           out[i].data(), out[i + 1].data());
       } else {
-        add_to_both_ends([&](Index v, std::size_t e) { sum0[v] += in0[e]; });
+        add_to_both_ends(out[i].data(), [&](std::size_t e) { return in0[e]; });
+        divide_by_valence(topo.vertex_edge_offsets.data(), nv, out[i].data());
       }
     }
-    for (std::size_t i = first; i < last; ++i)
-      divide_by_valence(topo.vertex_edge_offsets.data(), topo.num_vertices(), out[i].data());
   });
   return out;
 }
@@ -274,6 +310,18 @@ std::vector<double> normalize_min_max(std::span<const double> values) {
   const auto [lo, hi] = min_max(values.data(), values.size());
   if (hi - lo <= 0) return out;
   scale_to_unit(values.data(), values.size(), lo, hi - lo, out.data());
+  return out;
+}
+
+std::vector<std::vector<double>> normalize_each_min_max(std::span<const std::vector<double>> lists) {
+  std::vector<std::vector<double>> out(lists.size());
+  std::size_t total = 0;
+  for (const std::vector<double>& list : lists) total += list.size();
+  const std::size_t half = (lists.size() + 1) / 2;  // one thread per half of the lists
+  detail::run_two_parts(total >= 2 * kMinParallel && lists.size() > 1, [&](int part) {
+    for (std::size_t i = part == 0 ? 0 : half, last = part == 0 ? half : lists.size(); i < last; ++i)
+      out[i] = normalize_min_max(lists[i]);
+  });
   return out;
 }
 
@@ -339,7 +387,7 @@ LevelRoughness level_roughness(const SubdivisionHierarchy& h, const TriangleMesh
     edge_values.clear();
     for (std::vector<double>& edge : out.edge) edge = std::vector<double>();
   }
-  for (const std::vector<double>& vertex : out.vertex) out.normalized.push_back(normalize_min_max(vertex));
+  out.normalized = normalize_each_min_max(out.vertex);
   return out;
 }
 

@@ -15,8 +15,9 @@ add_executable(rugosa_tests
   test_cgal_data.cpp
   test_remesh.cpp
   test_closest_point.cpp
+  test_parallel.cpp
 )
-# test_closest_point.cpp and test_half_edges.cpp test internal headers.
+# test_closest_point.cpp, test_half_edges.cpp and test_parallel.cpp test internal headers.
 target_include_directories(rugosa_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(rugosa_tests PRIVATE rugosa::rugosa GTest::gtest_main nlohmann_json::nlohmann_json
                       rugosa_warnings)

@@ -330,6 +330,63 @@ TEST(Roughness, VertexMeansOfSeveralListsEqualOneAtATime) {
   EXPECT_THROW(edge_to_vertex_means(topo, bad), InvalidArgument);
 }
 
+TEST(Roughness, VertexMeansInAnyEdgeOrder) {
+  // edge_to_vertex_means() carries each smaller end's sum through its run of edges. Here the edges come in a
+  // random order (so a vertex's runs recur), with a degenerate edge (v, v) that is on its vertex's list once;
+  // the means must still be, to the bit, the sums over the vertex_edges lists (in edge order) over the
+  // valences.
+  const Example ex = make_example(ExampleShape::Torus, {.levels = 4, .seed = 9});
+  const MeshTopology built = build_topology(ex.mesh);
+  std::vector<std::array<Index, 2>> edges = built.edges;
+  edges.push_back({7, 7});
+  std::mt19937_64 rng(4);
+  std::shuffle(edges.begin(), edges.end(), rng);
+  MeshTopology topo;
+  topo.edges = edges;
+  const Index nv = built.num_vertices();
+  std::vector<std::vector<Index>> lists(nv);
+  for (Index e = 0; e < static_cast<Index>(edges.size()); ++e) {
+    lists[edges[e][0]].push_back(e);
+    if (edges[e][1] != edges[e][0]) lists[edges[e][1]].push_back(e);
+  }
+  topo.vertex_edge_offsets.push_back(0);
+  for (const std::vector<Index>& l : lists) {
+    topo.vertex_edges.insert(topo.vertex_edges.end(), l.begin(), l.end());
+    topo.vertex_edge_offsets.push_back(static_cast<Index>(topo.vertex_edges.size()));
+  }
+  std::uniform_real_distribution<double> value(-1, 1);
+  std::vector<std::vector<double>> values(3, std::vector<double>(edges.size()));
+  for (auto& l : values)
+    for (double& x : l) x = value(rng);
+  const std::vector<std::span<const double>> spans(values.begin(), values.end());
+  const std::vector<std::vector<double>> means = edge_to_vertex_means(topo, spans);
+  for (std::size_t i = 0; i < values.size(); ++i)
+    for (Index v = 0; v < nv; ++v) {
+      double sum = 0;
+      for (Index e : lists[v]) sum += values[i][e];
+      ASSERT_EQ(means[i][v], sum / static_cast<double>(lists[v].size())) << i << " " << v;
+    }
+}
+
+TEST(Roughness, NormalizeEachIsNormalizeOfEach) {
+  // Lists of 0 to 200,000 values (the large ones on two threads), a constant one among them.
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> value(-3, 5);
+  std::vector<std::vector<double>> lists;
+  for (std::size_t n : {0, 1, 5, 200000, 100000, 70000}) {
+    lists.emplace_back(n);
+    for (double& x : lists.back()) x = value(rng);
+  }
+  lists.emplace_back(1000, 2.5);
+  for (std::size_t count = 0; count <= lists.size(); ++count) {
+    const std::span<const std::vector<double>> some(lists.data(), count);
+    const std::vector<std::vector<double>> each = normalize_each_min_max(some);
+    ASSERT_EQ(each.size(), count);
+    for (std::size_t i = 0; i < count; ++i)
+      EXPECT_EQ(each[i], normalize_min_max(lists[i])) << count << " " << i;
+  }
+}
+
 TEST(Roughness, EdgeValuesCanBeLeftOutWithoutChangingTheVertexValues) {
   const Example ex = make_example(ExampleShape::Torus, {.levels = 3});
   const SubdivisionHierarchy h = recover_hierarchy(ex.mesh);

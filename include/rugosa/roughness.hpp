@@ -58,13 +58,17 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
 /// \throw InvalidArgument when `edge_values` does not have one value per edge.
 std::vector<double> edge_to_vertex_mean(const MeshTopology& topology, std::span<const double> edge_values);
 
-/// The same for several per-edge value lists at once (one pass over the edges for every two lists; two threads).
-/// \throw InvalidArgument when a value list does not have one value per edge.
+/// The same for several per-edge value lists at once (one pass over the edges for every two lists; two
+/// threads). Each mean has the same bits as edge_to_vertex_mean() of its list. \throw InvalidArgument when a
+/// value list does not have one value per edge.
 std::vector<std::vector<double>> edge_to_vertex_means(const MeshTopology& topology,
                                                       std::span<const std::span<const double>> edge_values);
 
 /// Min-max scaling to [0, 1]; all zeros when the values are constant.
 std::vector<double> normalize_min_max(std::span<const double> values);
+
+/// normalize_min_max() of each list (one thread per half of the lists, for large lists).
+std::vector<std::vector<double>> normalize_each_min_max(std::span<const std::vector<double>> lists);
 
 /// Options of curvature_tensors().
 struct CurvatureOptions {
