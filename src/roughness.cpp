@@ -93,15 +93,30 @@ void edge_components(std::size_t count, const double* __restrict coefficients, c
   }
 }
 
-// The smallest and largest value, as plain comparisons (not minmax_element) so that it vectorises.
+// The smallest and largest value, as plain comparisons (not minmax_element) in eight running lanes, so that
+// it vectorises and no comparison waits for the one before. The minimum and maximum of a set do not depend on
+// the order in which it is scanned.
 RUGOSA_WIDE_VECTORS
 std::pair<double, double> min_max(const double* values, std::size_t count) {
-  double lo = values[0], hi = values[0];
-  for (std::size_t i = 0; i < count; ++i) {
-    lo = values[i] < lo ? values[i] : lo;
-    hi = values[i] > hi ? values[i] : hi;
+  constexpr std::size_t kLanes = 8;
+  std::array<double, kLanes> lo, hi;
+  lo.fill(values[0]);
+  hi.fill(values[0]);
+  std::size_t i = 0;
+  for (; i + kLanes <= count; i += kLanes)
+    for (std::size_t k = 0; k < kLanes; ++k) {
+      lo[k] = values[i + k] < lo[k] ? values[i + k] : lo[k];
+      hi[k] = values[i + k] > hi[k] ? values[i + k] : hi[k];
+    }
+  for (; i < count; ++i) {
+    lo[0] = values[i] < lo[0] ? values[i] : lo[0];
+    hi[0] = values[i] > hi[0] ? values[i] : hi[0];
   }
-  return {lo, hi};
+  for (std::size_t k = 1; k < kLanes; ++k) {
+    lo[0] = lo[k] < lo[0] ? lo[k] : lo[0];
+    hi[0] = hi[k] > hi[0] ? hi[k] : hi[0];
+  }
+  return {lo[0], hi[0]};
 }
 
 RUGOSA_WIDE_VECTORS
