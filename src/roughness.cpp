@@ -137,13 +137,13 @@ void divide_by_valence(const Index* __restrict offsets, std::size_t count, doubl
 // Two doubles side by side, added lane by lane (each lane's sum has the bits of a scalar sum).
 using Pair = double __attribute__((vector_size(16)));
 
-// The same for two lists whose sums lie side by side (sums[2 v], sums[2 v + 1]), into two arrays.
+// The same for two lists whose sums lie side by side, into two arrays.
 RUGOSA_WIDE_VECTORS
-void pair_sums_to_means(const Index* __restrict offsets, std::size_t count, const double* __restrict sums,
+void pair_sums_to_means(const Index* __restrict offsets, std::size_t count, const Pair* __restrict sums,
                         double* __restrict mean0, double* __restrict mean1) {
   for (std::size_t v = 0; v < count; ++v) {
     const Index valence = offsets[v + 1] - offsets[v];
-    const double s0 = sums[2 * v], s1 = sums[2 * v + 1];
+    const double s0 = sums[v][0], s1 = sums[v][1];
     const double m0 = s0 / static_cast<double>(valence), m1 = s1 / static_cast<double>(valence);
     mean0[v] = valence > 0 ? m0 : s0;
     mean1[v] = valence > 0 ? m1 : s1;
@@ -308,8 +308,8 @@ std::vector<std::vector<double>> edge_to_vertex_means(const MeshTopology& topo,
         if (!pairs) pairs = std::make_unique_for_overwrite<Pair[]>(nv);
         std::fill(pairs.get(), pairs.get() + nv, Pair{0.0, 0.0});
         add_to_both_ends(pairs.get(), [&](std::size_t e) { return Pair{in0[e], in1[e]}; });
-        pair_sums_to_means(topo.vertex_edge_offsets.data(), nv, reinterpret_cast<const double*>(pairs.get()),
-                           out[i].data(), out[i + 1].data());
+        pair_sums_to_means(topo.vertex_edge_offsets.data(), nv, pairs.get(), out[i].data(),
+                           out[i + 1].data());
       } else {
         add_to_both_ends(out[i].data(), [&](std::size_t e) { return in0[e]; });
         divide_by_valence(topo.vertex_edge_offsets.data(), nv, out[i].data());
