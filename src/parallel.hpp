@@ -69,10 +69,18 @@ void run_two_parts_in_steps(bool parallel, Steps&&... steps) {
     if (e) std::rethrow_exception(e);
 }
 
+/// Part `part` (0 or 1) of [0, n) split in two halves: [0, n/2) or [n/2, n).
+inline std::pair<std::size_t, std::size_t> half_of(std::size_t n, int part) {
+  return {part == 0 ? 0 : n / 2, part == 0 ? n / 2 : n};
+}
+
 /// Calls body(first, last) on the two halves of [0, n), concurrently when n >= min_parallel.
 template <typename Body>
 void for_two_halves(std::size_t n, std::size_t min_parallel, Body&& body) {
-  run_two_parts(n >= min_parallel, [&](int part) { part == 0 ? body(std::size_t{0}, n / 2) : body(n / 2, n); });
+  run_two_parts(n >= min_parallel, [&](int part) {
+    const auto [first, last] = half_of(n, part);
+    body(first, last);
+  });
 }
 
 /// A stable counting sort of items 0 .. n-1 into `buckets` buckets: calls place(i, slot) with every item's slot in
@@ -83,7 +91,8 @@ void counting_sort(std::size_t n, std::size_t buckets, bool parallel, Key key, P
   std::vector<std::uint32_t> counts[2];
   run_two_parts(parallel, [&](int part) {
     counts[part].assign(buckets, 0);
-    for (std::size_t i = part == 0 ? 0 : n / 2, end = part == 0 ? n / 2 : n; i < end; ++i) ++counts[part][key(i)];
+    const auto [first, last] = half_of(n, part);
+    for (std::size_t i = first; i < last; ++i) ++counts[part][key(i)];
   });
   std::uint32_t sum = 0;  // each bucket holds the first half's items, then the second's
   for (std::size_t b = 0; b < buckets; ++b) {
@@ -94,7 +103,8 @@ void counting_sort(std::size_t n, std::size_t buckets, bool parallel, Key key, P
   }
   run_two_parts(parallel, [&](int part) {
     std::uint32_t* cursor = counts[part].data();
-    for (std::size_t i = part == 0 ? 0 : n / 2, end = part == 0 ? n / 2 : n; i < end; ++i) place(i, cursor[key(i)]++);
+    const auto [first, last] = half_of(n, part);
+    for (std::size_t i = first; i < last; ++i) place(i, cursor[key(i)]++);
   });
 }
 

@@ -187,16 +187,13 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
   const std::size_t nf = level.num_faces();
   const auto face_normals = std::make_unique_for_overwrite<double[]>(3 * (nf + 1));
   std::fill(face_normals.get() + 3 * nf, face_normals.get() + 3 * (nf + 1), 0.0);
-  auto half = [](std::size_t count, int part) {
-    return std::pair{part == 0 ? 0 : count / 2, part == 0 ? count / 2 : count};
-  };
   // Three steps, each split in two parts; one thread start for all three.
   auto zero_outputs = [&](int part) {
     for (int i = 2 * part; i < 2 * part + 2; ++i)
       if (wanted[i]) outputs[i]->resize(n);
   };
   auto normals = [&](int part) {
-    const auto [first, last] = half(nf, part);
+    const auto [first, last] = detail::half_of(nf, part);
     constexpr std::size_t kBlock = 256;  // the corners of a block's faces are fetched before the arithmetic
     for (std::size_t begin = first; begin < last; begin += kBlock) {
       const std::size_t count = std::min(begin + kBlock, last) - begin;
@@ -207,7 +204,7 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
     }
   };
   auto measures = [&](int part) {
-    const auto [first, last] = half(n, part);
+    const auto [first, last] = detail::half_of(n, part);
     // In blocks that stay in the first-level cache: the faces of the block's edges (their normals fetched on the
     // way: they lie far apart), the coefficient's components along and across the edge normal, the measures.
     constexpr std::size_t kBlock = 512;

@@ -58,9 +58,9 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
 /// \throw InvalidArgument when `edge_values` does not have one value per edge.
 std::vector<double> edge_to_vertex_mean(const MeshTopology& topology, std::span<const double> edge_values);
 
-/// The same for several per-edge value lists at once (one pass over the edges for every two lists; two
-/// threads). Each mean has the same bits as edge_to_vertex_mean() of its list. \throw InvalidArgument when a
-/// value list does not have one value per edge.
+/// The same for several per-edge value lists at once: one pass over the edges for every two lists, on two
+/// threads. Each mean has the same bits as edge_to_vertex_mean() of its list.
+/// \throw InvalidArgument when a value list does not have one value per edge.
 std::vector<std::vector<double>> edge_to_vertex_means(const MeshTopology& topology,
                                                       std::span<const std::span<const double>> edge_values);
 
