@@ -56,7 +56,8 @@ LocalOrder local_order(std::span<const Triangle> tris, std::span<const Vec3> pos
   std::array<Vec3, 2> lo, hi;
   run_two_parts(true, [&](int part) {
     Vec3 low = Vec3::Constant(INFINITY), high = Vec3::Constant(-INFINITY);  // not lo[part]: one cache line
-    for (std::size_t v = part == 0 ? 0 : nv / 2, end = part == 0 ? nv / 2 : nv; v < end; ++v)
+    const auto [first, last] = half_of(nv, part);
+    for (std::size_t v = first; v < last; ++v)
       if (positions[v].allFinite()) {
         low = low.cwiseMin(positions[v]);
         high = high.cwiseMax(positions[v]);

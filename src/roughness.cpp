@@ -23,7 +23,8 @@ namespace rugosa {
 
 namespace {
 constexpr std::size_t kMinParallel = 1 << 15;  // below this many items a thread costs more than it saves
-constexpr std::size_t kMinParallelSteps = 1 << 14;  // the same for several steps on one thread start
+// The same where one thread start serves more work per item: several steps, or a pass per two lists.
+constexpr std::size_t kMinParallelSteps = 1 << 14;
 constexpr const char* kNames[] = {"norm", "log_norm", "angle_half", "angle_full", "kmin", "kmax",
                                   "curvature_deviation", "smoothing_difference"};
 
@@ -310,7 +311,7 @@ double mean_half_edge_length(const TriangleMesh& mesh) {
   if (nf == 0) return 0.0;
   std::array<double, 2> half{};
   detail::run_two_parts(nf >= kMinParallel, [&](int part) {
-    const std::size_t first = part == 0 ? 0 : nf / 2, last = part == 0 ? nf / 2 : nf;
+    const auto [first, last] = detail::half_of(nf, part);
     constexpr std::size_t kBlock = 256;
     std::array<double, 4> sum{};
     for (std::size_t begin = first; begin < last; begin += kBlock) {
