@@ -27,6 +27,7 @@ add_library(rugosa
   io/read_stl.cpp
   io/write_formats.cpp
   platform.cpp
+  parallel.cpp
 )
 add_library(rugosa::rugosa ALIAS rugosa)
 target_include_directories(rugosa

@@ -12,18 +12,19 @@
 //   wavelet analysis", SPIE VCIP 2007 (the comparison of P and U; the smaller-stencil idea).
 // Formulas, boundary rules and the sign of the update: ../shared/docs/algorithms.md sections 1 and 2.
 
+#include "parallel.hpp"
+
 #include <rugosa/errors.hpp>
 #include <rugosa/lifting.hpp>
 #include <rugosa/subdivision.hpp>
 #include <rugosa/topology.hpp>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <fmt/format.h>
 #include <numbers>
 #include <numeric>
-#include <thread>
 
 namespace rugosa {
 namespace {
@@ -314,13 +315,10 @@ void LiftingTransform::predict(const Level& L, std::span<Vec3> x, double sign) c
     }
   };
   const Index n = L.num_odd;
-  if (options_.threads > 1 && n > (1u << 15)) {
-    std::thread other(run, n / 2, n);
-    run(0, n / 2);
-    other.join();
-  } else {
-    run(0, n);
-  }
+  detail::run_two_parts(options_.threads > 1 && n > (1u << 15), [&](int part) {
+    const auto [first, last] = detail::half_of(n, part);
+    run(static_cast<Index>(first), static_cast<Index>(last));
+  });
 }
 
 WaveletDecomposition LiftingTransform::analyze(std::span<const Vec3> positions) const {

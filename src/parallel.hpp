@@ -1,10 +1,11 @@
 #pragma once
-// Two-way parallelism for the library's large loops: the project's machines have two cores, so the work is split
-// in two parts, the second on its own thread. Small inputs stay on the calling thread, where a thread start
-// (tens of microseconds) would cost more than it saves.
+// Two-way parallelism for the library's large loops: the project's machines have two cores, so the work is
+// split in two parts, the second on the helper thread. Small inputs stay on the calling thread, where handing
+// work to the helper (microseconds when it is awake, tens of microseconds when it sleeps) would cost more
+// than it saves.
 
 #include <array>
-#include <barrier>
+#include <atomic>
 #include <cstdint>
 #include <exception>
 #include <memory>
@@ -16,7 +17,35 @@
 
 namespace rugosa::detail {
 
-/// Calls part(0) and part(1), concurrently when `parallel`. Rethrows the first exception after both ended.
+/// The library's second thread, kept from one parallel loop to the next. On virtual machines a thread start
+/// and join cost 100 us or more (each wake-up is an interrupt to another processor), as much as the second
+/// half of a large loop saves; the helper instead spins a while for its next task before it sleeps. One
+/// process-wide helper, never destroyed (at exit it may be asleep, waiting for a task).
+class Helper {
+ public:
+  static Helper& instance();
+  /// Starts task(argument) on the helper and returns true, or returns false at once, starting nothing, when
+  /// the helper is taken (by a task that is still running or waited for: a nested call, or another thread's;
+  /// or for good, in a child process made by fork(), which has no helper). `task` must not throw.
+  bool try_start(void (*task)(void*), void* argument);
+  /// Waits for the task of the last try_start() that returned true, and frees the helper.
+  void wait();
+
+ private:
+  Helper();
+  [[noreturn]] void loop();
+  std::atomic<bool> taken_{false};
+  alignas(64) std::atomic<std::uint32_t> posted_{0};  // tasks posted so far
+  alignas(64) std::atomic<std::uint32_t> done_{0};    // tasks ended so far
+  void (*task_)(void*) = nullptr;
+  void* argument_ = nullptr;
+};
+
+/// Returns when `value` equals `target`: spins for up to about 200 us, then sleeps on the atomic.
+void spin_then_wait(const std::atomic<std::uint32_t>& value, std::uint32_t target);
+
+/// Calls part(0) and part(1), concurrently when `parallel`: part(1) on the helper thread, or on a thread of
+/// its own when the helper is taken. Rethrows the first exception after both ended.
 template <typename Part>
 void run_two_parts(bool parallel, Part&& part) {
   if (!parallel) {
@@ -25,34 +54,51 @@ void run_two_parts(bool parallel, Part&& part) {
     return;
   }
   std::exception_ptr second_error;
-  std::thread second([&] {
+  auto second = [&] {
     try {
       part(1);
     } catch (...) {
       second_error = std::current_exception();
     }
-  });
+  };
+  using Second = decltype(second);
+  Helper& helper = Helper::instance();
+  const bool on_helper = helper.try_start([](void* s) { (*static_cast<Second*>(s))(); }, &second);
+  std::thread spare;
+  if (!on_helper) spare = std::thread(second);
+  auto join = [&] { on_helper ? helper.wait() : spare.join(); };
   try {
     part(0);
   } catch (...) {
-    second.join();
+    join();
     throw;
   }
-  second.join();
+  join();
   if (second_error) std::rethrow_exception(second_error);
 }
 
+/// The meeting point of two threads between steps: the second to arrive lets the first go on. The first spins
+/// a while before it sleeps, as the helper does (std::barrier sleeps at once, and the wake-up is what costs).
+class TwoThreadBarrier {
+ public:
+  void arrive_and_wait();
+
+ private:
+  alignas(64) std::atomic<int> arrived_{0};
+  alignas(64) std::atomic<std::uint32_t> phase_{0};
+};
+
 /// Calls step(0) and step(1) for each step in turn, every step after both parts of the one before. With
-/// `parallel`, the two parts run on two threads that wait for each other between steps: one thread start for
-/// all the steps. A step that throws skips that part's later steps; the first exception is rethrown after
-/// both ended.
+/// `parallel`, the two parts run on two threads that wait for each other between steps: one hand-over to the
+/// helper for all the steps. A step that throws skips that part's later steps; the first exception is
+/// rethrown after both ended.
 template <typename... Steps>
 void run_two_parts_in_steps(bool parallel, Steps&&... steps) {
   if (!parallel) {
     ((steps(0), steps(1)), ...);
     return;
   }
-  std::barrier sync(2);
+  TwoThreadBarrier sync;
   std::array<std::exception_ptr, 2> errors;
   run_two_parts(true, [&](int part) {
     auto run = [&](auto& step) {

@@ -23,7 +23,7 @@ namespace rugosa {
 
 namespace {
 constexpr std::size_t kMinParallel = 1 << 15;  // below this many items a thread costs more than it saves
-// The same where one thread start serves more work per item: several steps, or a pass per two lists.
+// The same where one hand-over to the helper serves more work per item: several steps, or two lists a pass.
 constexpr std::size_t kMinParallelSteps = 1 << 14;
 constexpr const char* kNames[] = {"norm", "log_norm", "angle_half", "angle_full", "kmin", "kmax",
                                   "curvature_deviation", "smoothing_difference"};
@@ -252,7 +252,7 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
   const std::size_t nf = level.num_faces();
   const auto face_normals = std::make_unique_for_overwrite<double[]>(3 * (nf + 1));
   std::fill(face_normals.get() + 3 * nf, face_normals.get() + 3 * (nf + 1), 0.0);
-  // Three steps, each split in two parts; one thread start for all three.
+  // Three steps, each split in two parts; one hand-over to the helper for all three.
   auto zero_outputs = [&](int part) {
     for (int i = 2 * part; i < 2 * part + 2; ++i)
       if (wanted[i]) outputs[i]->resize(n);

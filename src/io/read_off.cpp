@@ -4,12 +4,11 @@
 // is parsed on its own (the parse dominates; the scan only looks for newlines).
 
 #include "io/io_internal.hpp"
+#include "parallel.hpp"
 
+#include <fmt/format.h>
 #include <cctype>
 #include <cmath>
-#include <exception>
-#include <fmt/format.h>
-#include <thread>
 
 namespace rugosa::io_detail {
 namespace {
@@ -114,32 +113,16 @@ void parse_faces(TextCursor& cur, std::uint64_t first, std::uint64_t last, std::
   }
 }
 
-// Runs f(cursor, first, last) on [0, half) here and on [half, count) in a second thread started at `mid`.
-// The first error in file order wins.
+// Runs f(cursor, first, last) on [0, half) here and on [half, count) on the helper thread, from `mid`.
+// The first error in file order wins (run_two_parts() rethrows the first part's first).
 template <typename F>
 void in_two_halves(std::string_view bytes, const std::string& name, const char* start, const char* mid,
                    std::uint64_t count, F f) {
-  std::exception_ptr second_error;
-  std::thread second([&] {
-    try {
-      TextCursor c(bytes, name);
-      c.set_pos(mid);
-      f(c, count / 2, count);
-    } catch (...) {
-      second_error = std::current_exception();
-    }
-  });
-  std::exception_ptr first_error;
-  try {
+  detail::run_two_parts(true, [&](int part) {
     TextCursor c(bytes, name);
-    c.set_pos(start);
-    f(c, 0, count / 2);
-  } catch (...) {
-    first_error = std::current_exception();
-  }
-  second.join();
-  if (first_error) std::rethrow_exception(first_error);
-  if (second_error) std::rethrow_exception(second_error);
+    c.set_pos(part == 0 ? start : mid);
+    f(c, part == 0 ? 0 : count / 2, part == 0 ? count / 2 : count);
+  });
 }
 
 }  // namespace
