@@ -78,7 +78,8 @@ void run_two_parts(bool parallel, Part&& part) {
 }
 
 /// The meeting point of two threads between steps: the second to arrive lets the first go on. The first spins
-/// a while before it sleeps, as the helper does (std::barrier sleeps at once, and the wake-up is what costs).
+/// a while before it sleeps, as the helper does (std::barrier, in libstdc++ 12, sleeps after 16 short spins,
+/// and the wake-up is what costs).
 class TwoThreadBarrier {
  public:
   void arrive_and_wait();
