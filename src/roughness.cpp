@@ -22,7 +22,7 @@
 namespace rugosa {
 
 namespace {
-constexpr std::size_t kMinParallel = 1 << 15;  // below this many items a thread costs more than it saves
+constexpr std::size_t kMinParallel = 1 << 15;  // below this many items the hand-over costs more than it saves
 // The same where one hand-over to the helper serves more work per item: several steps, or two lists a pass.
 constexpr std::size_t kMinParallelSteps = 1 << 14;
 constexpr const char* kNames[] = {"norm", "log_norm", "angle_half", "angle_full", "kmin", "kmax",
