@@ -34,15 +34,22 @@ void spin_then_wait(const std::atomic<std::uint32_t>& value, std::uint32_t targe
     value.wait(seen, std::memory_order_acquire);
 }
 
+namespace {
+std::atomic<Helper*> running_helper{nullptr};  // set once the helper's thread runs
+}  // namespace
+
 Helper& Helper::instance() {
   static Helper* const helper = new Helper;  // never destroyed, see the class comment
   return *helper;
 }
 
 Helper::Helper() {
+  std::thread([this] { loop(); }).detach();  // on failure the exception leaves nothing behind
+  running_helper.store(this);
   // A child of fork() has the memory of the helper but not its thread: it must never wait for it.
-  ::pthread_atfork(nullptr, nullptr, [] { instance().taken_.store(true); });
-  std::thread([this] { loop(); }).detach();
+  ::pthread_atfork(nullptr, nullptr, [] {
+    if (Helper* helper = running_helper.load()) helper->taken_.store(true);
+  });
 }
 
 bool Helper::try_start(void (*task)(void*), void* argument) {
