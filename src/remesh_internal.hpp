@@ -15,8 +15,7 @@
 
 namespace rugosa::detail {
 
-inline constexpr std::size_t kMinParallel =
-    1 << 14;  // surface queries: the second thread pays for itself from here
+inline constexpr std::size_t kMinParallel = 1 << 14;  // surface queries: two threads pay from here
 // A new face must make less than about 84 degrees with the input's normal, not just 90: the children of a face at
 // their edges' midpoints lie in its plane, and their nearest input normals differ a little from its own.
 inline constexpr double kMinCos = 0.1;
