@@ -11,6 +11,8 @@ inline void cpu_relax() {
   __builtin_ia32_pause();
 #endif
 }
+
+std::atomic<Helper*> running_helper{nullptr};  // set once the helper's thread runs
 }  // namespace
 
 void spin_then_wait(const std::atomic<std::uint32_t>& value, std::uint32_t target) {
@@ -33,10 +35,6 @@ void spin_then_wait(const std::atomic<std::uint32_t>& value, std::uint32_t targe
   for (std::uint32_t seen; (seen = value.load(std::memory_order_acquire)) != target;)
     value.wait(seen, std::memory_order_acquire);
 }
-
-namespace {
-std::atomic<Helper*> running_helper{nullptr};  // set once the helper's thread runs
-}  // namespace
 
 Helper& Helper::instance() {
   static Helper* const helper = new Helper;  // never destroyed, see the class comment
