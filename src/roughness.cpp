@@ -9,7 +9,9 @@
 #include <rugosa/roughness.hpp>
 
 #include <fmt/format.h>
+// GCC on x86-64: the wide vector versions below (target clones, AVX2 intrinsics, the load-time choice).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define RUGOSA_X86_VECTORS 1
 #include <immintrin.h>
 #endif
 #include <algorithm>
@@ -30,7 +32,7 @@ constexpr const char* kNames[] = {"norm", "log_norm", "angle_half", "angle_full"
 
 // Wide vector versions where the processor has them, chosen when the library is loaded. The file is compiled
 // without contracted multiply-adds (src/CMakeLists.txt), so every version gives the same bits as the baseline.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#ifdef RUGOSA_X86_VECTORS
 #define RUGOSA_WIDE_VECTORS [[gnu::target_clones("avx512f", "avx2", "default")]]
 #else
 #define RUGOSA_WIDE_VECTORS
@@ -79,7 +81,7 @@ void unit_face_normals(std::size_t count, const Index* __restrict corners, const
   }
 }
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#ifdef RUGOSA_X86_VECTORS
 // (x, y, z, _) of four faces -> the x, y and z of the four.
 [[gnu::target("avx2"), gnu::always_inline]] inline void transpose_xyz(const __m256d* r, __m256d& x,
                                                                       __m256d& y, __m256d& z) {
@@ -258,7 +260,7 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
       if (wanted[i]) outputs[i]->resize(n);
   };
   auto normals = [&](int part) {
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#ifdef RUGOSA_X86_VECTORS
     static const auto face_normals_kernel =
         __builtin_cpu_supports("avx2") ? unit_face_normals_avx2 : unit_face_normals;
 #else
