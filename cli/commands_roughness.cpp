@@ -73,6 +73,12 @@ void run_roughness(const RoughnessSettings& s) {
   require_manifold(file.mesh, s.mesh);
   const SubdivisionHierarchy h = recover_hierarchy(file.mesh, {.check_manifold = false});  // checked above
   if (h.depth() == 0) throw no_levels_error(s.mesh, file.mesh, h);
+  double length_scale = 0;
+  try {
+    length_scale = roughness_length_scale(file.mesh);
+  } catch (const MeshError& e) {
+    throw MeshError(s.mesh + ": " + e.what());
+  }
   std::vector<int> levels;
   if (s.level == "all") {
     for (int j = 0; j < h.depth(); ++j) levels.push_back(j);
@@ -91,7 +97,7 @@ void run_roughness(const RoughnessSettings& s) {
   RoughnessOptions options;
   options.stretch = s.stretch;
   options.curvature.radius = s.radius;
-  options.length_scale = mean_half_edge_length(file.mesh);
+  options.length_scale = length_scale;
 
   write_folder(s.dir, [&](const std::filesystem::path& tmp) {
     nlohmann::ordered_json summary;

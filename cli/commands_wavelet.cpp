@@ -80,7 +80,18 @@ struct AnalyzeSettings {
 void run_analyze(const AnalyzeSettings& s) {
   const LiftingOptions options = s.lifting.options();
   const Input in = load_semi_regular(s.mesh, s.lifting.max_levels);
-  const WaveletDecomposition d = analyze(in.hierarchy, in.file.mesh, options);
+  const LiftingTransform t(in.hierarchy, options);
+  const std::vector<Vec3> x = level_ordered_positions(in.hierarchy, in.file.mesh);
+  const WaveletDecomposition d = t.analyze(x);
+  // What synthesis gives back: every vertex bit for bit, but for coordinates that no double coefficient
+  // rebuilds (docs/design.md, "Lifting").
+  const std::vector<Vec3> y = t.synthesize(d);
+  std::size_t exact = 0;
+  double max_error = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    exact += y[i] == x[i];
+    max_error = std::max(max_error, (y[i] - x[i]).cwiseAbs().maxCoeff());
+  }
   nlohmann::ordered_json summary;
   summary["input"] = s.mesh;
   summary["lifting"] = {{"predict", s.lifting.predict}, {"update", s.lifting.update}, {"order", s.lifting.order},
@@ -96,6 +107,8 @@ void run_analyze(const AnalyzeSettings& s) {
     levels.push_back(l);
   }
   summary["levels"] = levels;
+  summary["reconstruction"] = {
+      {"vertices", x.size()}, {"bit_for_bit", exact}, {"max_coordinate_error", max_error}};
   save_decomposition(s.dir, in.hierarchy, in.file.mesh, d, options);
   write_file_atomic(std::filesystem::path(s.dir) / "summary.json", summary.dump(2) + "\n");
   fmt::print("{}: {}, {}; wrote {}/ (base.ply, coefficients-*.ply, summary.json)\n", s.mesh,
@@ -103,6 +116,12 @@ void run_analyze(const AnalyzeSettings& s) {
   for (const auto& l : levels)
     fmt::print("  level {}: {} coefficients, mean norm {:.4g}, max {:.4g}\n", l["level"].get<int>(),
                l["coefficients"].get<std::size_t>(), l["mean_norm"].get<double>(), l["max_norm"].get<double>());
+  if (exact == x.size())
+    fmt::print("  synthesis gives back all {} bit for bit\n", count_of(x.size(), "vertex"));
+  else
+    fmt::print(
+        "  synthesis gives back {} of {} vertices bit for bit, the others within {:.3g} a coordinate\n",
+        exact, x.size(), max_error);
 }
 
 struct SynthesizeSettings {

@@ -305,19 +305,80 @@ Stencil LiftingTransform::stencil(int j, Index e) const {
   return s;
 }
 
+namespace {
+// P_m(x_even): the same code in analysis and synthesis, so that both get the same bits.
+inline Vec3 prediction(const std::vector<Index>& offsets, const std::vector<Index>& vertices,
+                       const std::vector<double>& weights, std::span<const Vec3> x, Index e) {
+  Vec3 p = Vec3::Zero();
+  for (Index i = offsets[e]; i < offsets[e + 1]; ++i) p += weights[i] * x[vertices[i]];
+  return p;
+}
+
+// The value y at or next to y0 (a few units in the last place) for which rebuild(y) == want, where rebuild is
+// what synthesis computes from y and is non-decreasing in it; y0 when there is none (rebuild skips `want`).
+template <typename Rebuild>
+double rebuildable(double want, double y0, Rebuild rebuild) {
+  double y = y0;
+  for (int step = 0; step < 4; ++step) {
+    const double r = rebuild(y);
+    if (r == want) return y;
+    if (!(r == r)) break;  // NaN
+    y = std::nextafter(y, r < want ? HUGE_VAL : -HUGE_VAL);
+  }
+  return y0;
+}
+
+// U_v = sum of s_{v,m} x_m over the edges at v (odd vertex m = num_even + e), in edge order: analysis and
+// synthesis add in the same order, so they get the same bits.
+std::vector<Vec3> update_sums(const std::vector<std::array<Index, 2>>& edges,
+                              const std::vector<double>& update, std::span<const Vec3> x, Index num_even) {
+  std::vector<Vec3> sums(num_even, Vec3::Zero());
+  for (Index e = 0; e < edges.size(); ++e)
+    for (int k = 0; k < 2; ++k) sums[edges[e][k]] += update[2 * e + k] * x[num_even + e];
+  return sums;
+}
+// 1 + S_v, S_v = sum of s_{v,m} over the edges at v, in edge order.
+std::vector<double> update_totals(const std::vector<std::array<Index, 2>>& edges,
+                                  const std::vector<double>& update, Index num_even) {
+  std::vector<double> totals(num_even, 0.0);
+  for (Index e = 0; e < edges.size(); ++e)
+    for (int k = 0; k < 2; ++k) totals[edges[e][k]] += update[2 * e + k];
+  for (double& t : totals) t += 1.0;
+  return totals;
+}
+}  // namespace
+
 // x_m += sign * P_m(x_even) for every odd vertex of the level.
 void LiftingTransform::predict(const Level& L, std::span<Vec3> x, double sign) const {
-  auto run = [&](Index first, Index last) {
-    for (Index e = first; e < last; ++e) {
-      Vec3 p = Vec3::Zero();
-      for (Index i = L.offsets[e]; i < L.offsets[e + 1]; ++i) p += L.weights[i] * x[L.vertices[i]];
-      x[L.num_even + e] += sign * p;
-    }
-  };
   const Index n = L.num_odd;
   detail::run_two_parts(options_.threads > 1 && n > (1u << 15), [&](int part) {
     const auto [first, last] = detail::half_of(n, part);
-    run(static_cast<Index>(first), static_cast<Index>(last));
+    for (Index e = static_cast<Index>(first); e < static_cast<Index>(last); ++e)
+      x[L.num_even + e] += sign * prediction(L.offsets, L.vertices, L.weights, x, e);
+  });
+}
+
+// Analysis without update, closed loop: gamma_m = x_m - P_m, and x_m replaced by what synthesis rebuilds from
+// gamma_m, gamma_m + P_m. That is x_m itself unless x_m - P_m is not a double (x_m under half of P_m, say),
+// where no coefficient gives x_m back; the finer levels are then predicted from the rebuilt x_m, as synthesis
+// will predict them, so that such a coordinate costs only itself. The vertices so replaced are added to
+// `replaced` (index, input position), one list per part.
+void LiftingTransform::predict_closed_loop(
+    const Level& L, std::span<Vec3> x, double scale, std::span<Vec3> coefficients,
+    std::array<std::vector<std::pair<Index, Vec3>>, 2>& replaced) const {
+  const Index n = L.num_odd;
+  detail::run_two_parts(options_.threads > 1 && n > (1u << 15), [&](int part) {
+    const auto [first, last] = detail::half_of(n, part);
+    for (Index e = static_cast<Index>(first); e < static_cast<Index>(last); ++e) {
+      const Vec3 p = prediction(L.offsets, L.vertices, L.weights, x, e);
+      Vec3& x_m = x[L.num_even + e];
+      const Vec3 gamma = x_m - p, rebuilt = gamma + p;
+      if (rebuilt != x_m) [[unlikely]] {
+        replaced[part].emplace_back(L.num_even + e, x_m);
+        x_m = rebuilt;
+      }
+      coefficients[e] = scale * gamma;
+    }
   });
 }
 
@@ -330,27 +391,50 @@ WaveletDecomposition LiftingTransform::analyze(std::vector<Vec3> x, bool keep_in
   WaveletDecomposition d;
   d.approximations.resize(J + 1);
   d.coefficients.resize(J);
+  auto scale_of = [&](int j) { return options_.normalize ? std::ldexp(1.0, -(J - 1 - j)) : 1.0; };
+  if (options_.update == Update::None) {  // coarse to fine: the even vertices are never changed
+    std::array<std::vector<std::pair<Index, Vec3>>, 2> replaced;
+    for (int j = 0; j < J; ++j) {
+      d.coefficients[j].resize(levels_[j].num_odd);
+      predict_closed_loop(levels_[j], x, scale_of(j), d.coefficients[j], replaced);
+    }
+    // The approximations are the input's vertices, as they are without update.
+    for (const auto& list : replaced)
+      for (const auto& [m, input] : list) x[m] = input;
+    for (int j = 0; j < J; ++j) d.approximations[j].assign(x.begin(), x.begin() + levels_[j].num_even);
+    d.base = J > 0 ? d.approximations.front() : x;
+    if (keep_input) d.approximations[J] = std::move(x);
+    return d;
+  }
   if (keep_input) d.approximations[J] = x;
   const bool pu = options_.order == LiftingOrder::PredictUpdate;
   for (int j = J - 1; j >= 0; --j) {
     const Level& L = levels_[j];
-    if (!L.update.empty() && !pu) {
-      // lambda_v = (x_v + sum s x_m) / (1 + sum s): a weighted average, so affine invariant.
-      std::vector<double> total(L.num_even, 0.0);
-      std::vector<Vec3> sum(x.begin(), x.begin() + L.num_even);
-      for (Index e = 0; e < L.num_odd; ++e)
-        for (int k = 0; k < 2; ++k) {
-          const double s = L.update[2 * e + k];
-          sum[L.edges[e][k]] += s * x[L.num_even + e];
-          total[L.edges[e][k]] += s;
+    // Each update is chosen, within a few units in the last place, so that synthesis gives x_v back.
+    if (!pu) {
+      // lambda_v = (x_v + T_v) / (1 + S_v), T_v = sum s x_m, S_v = sum s: a weighted average, so affine
+      // invariant. Synthesis: x_v = (1 + S_v) lambda_v - T_v.
+      const std::vector<double> total = update_totals(L.edges, L.update, L.num_even);
+      const std::vector<Vec3> sum = update_sums(L.edges, L.update, x, L.num_even);
+      for (Index v = 0; v < L.num_even; ++v) {
+        const double w = total[v];
+        for (int c = 0; c < 3; ++c) {
+          const double t = sum[v][c];
+          x[v][c] = rebuildable(x[v][c], (x[v][c] + t) / w, [&](double y) { return w * y - t; });
         }
-      for (Index v = 0; v < L.num_even; ++v) x[v] = sum[v] / (1.0 + total[v]);
+      }
     }
     predict(L, x, -1.0);
-    if (!L.update.empty() && pu)
-      for (Index e = 0; e < L.num_odd; ++e)
-        for (int k = 0; k < 2; ++k) x[L.edges[e][k]] += L.update[2 * e + k] * x[L.num_even + e];
-    const double scale = options_.normalize ? std::ldexp(1.0, -(J - 1 - j)) : 1.0;
+    if (pu) {
+      // lambda_v = x_v + U_v, U_v = sum s gamma_m. Synthesis: x_v = lambda_v - U_v.
+      const std::vector<Vec3> sum = update_sums(L.edges, L.update, x, L.num_even);
+      for (Index v = 0; v < L.num_even; ++v)
+        for (int c = 0; c < 3; ++c) {
+          const double u = sum[v][c];
+          x[v][c] = rebuildable(x[v][c], x[v][c] + u, [&](double y) { return y - u; });
+        }
+    }
+    const double scale = scale_of(j);
     d.coefficients[j].resize(L.num_odd);
     for (Index e = 0; e < L.num_odd; ++e) d.coefficients[j][e] = scale * x[L.num_even + e];
     x.resize(L.num_even);
@@ -375,20 +459,15 @@ std::vector<Vec3> LiftingTransform::synthesize(const WaveletDecomposition& d) co
     const double scale = options_.normalize ? std::ldexp(1.0, J - 1 - j) : 1.0;
     x.resize(std::size_t{L.num_even} + L.num_odd);
     for (Index e = 0; e < L.num_odd; ++e) x[L.num_even + e] = scale * d.coefficients[j][e];
-    if (!L.update.empty() && pu)
-      for (Index e = 0; e < L.num_odd; ++e)
-        for (int k = 0; k < 2; ++k) x[L.edges[e][k]] -= L.update[2 * e + k] * x[L.num_even + e];
+    if (!L.update.empty() && pu) {
+      const std::vector<Vec3> sum = update_sums(L.edges, L.update, x, L.num_even);
+      for (Index v = 0; v < L.num_even; ++v) x[v] -= sum[v];
+    }
     predict(L, x, +1.0);
     if (!L.update.empty() && !pu) {
-      std::vector<double> total(L.num_even, 0.0);
-      std::vector<Vec3> sum(L.num_even, Vec3::Zero());
-      for (Index e = 0; e < L.num_odd; ++e)
-        for (int k = 0; k < 2; ++k) {
-          const double s = L.update[2 * e + k];
-          sum[L.edges[e][k]] += s * x[L.num_even + e];
-          total[L.edges[e][k]] += s;
-        }
-      for (Index v = 0; v < L.num_even; ++v) x[v] = (1.0 + total[v]) * x[v] - sum[v];
+      const std::vector<double> total = update_totals(L.edges, L.update, L.num_even);
+      const std::vector<Vec3> sum = update_sums(L.edges, L.update, x, L.num_even);
+      for (Index v = 0; v < L.num_even; ++v) x[v] = total[v] * x[v] - sum[v];
     }
   }
   return x;

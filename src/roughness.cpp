@@ -331,6 +331,22 @@ double mean_half_edge_length(const TriangleMesh& mesh) {
   return (half[0] + half[1]) / (3.0 * static_cast<double>(nf));
 }
 
+double roughness_length_scale(const TriangleMesh& mesh) {
+  const double l = mean_half_edge_length(mesh), lowest = std::ldexp(1.0, -200),
+               highest = std::ldexp(1.0, 200);
+  const auto coincide = [&](const Triangle& t) {
+    return mesh.positions[t[0]] == mesh.positions[t[1]] && mesh.positions[t[0]] == mesh.positions[t[2]];
+  };
+  if (l == 0 && std::all_of(mesh.triangles.begin(), mesh.triangles.end(), coincide))
+    throw MeshError("every edge has zero length (the vertices of each face coincide)");
+  if (!(l >= lowest && l <= highest))  // also NaN and infinity
+    throw MeshError(
+        fmt::format("mean edge length {:.3g}: the roughness measures need it between {:.2g} and {:.2g} "
+                    "(scale the mesh)",
+                    l, lowest, highest));
+  return l;
+}
+
 std::vector<double> edge_to_vertex_mean(const MeshTopology& topo, std::span<const double> values) {
   const std::span<const double> one[] = {values};
   return std::move(edge_to_vertex_means(topo, one).front());
@@ -429,7 +445,7 @@ LevelRoughness level_roughness(const SubdivisionHierarchy& h, const TriangleMesh
   out.topology = level_topology(h, j, options.vertex_rings || !only_wavelet);
   const MeshTopology& topo = out.topology;
 
-  const double length_scale = options.length_scale > 0 ? options.length_scale : mean_half_edge_length(input);
+  const double length_scale = options.length_scale > 0 ? options.length_scale : roughness_length_scale(input);
   WaveletEdgeMeasures w;
   if (need_wavelet)
     w = wavelet_edge_measures(out.mesh, topo, d.coefficients[j], length_scale, options.stretch, measures);

@@ -55,6 +55,9 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
       throw MeshError(fmt::format("not a manifold triangle mesh: vertex {} has a non-finite coordinate", v));
   const int J = s.hierarchy.depth();
   if (J == 0) throw NotSemiRegular("0 subdivision levels: " + s.hierarchy.stop_reason);
+  RoughnessOptions ropt = options.roughness;
+  if (ropt.length_scale <= 0)
+    ropt.length_scale = roughness_length_scale(mesh);  // before the work it would waste
   std::vector<int> levels = options.levels;
   if (levels.empty())
     for (int j = 0; j < J; ++j) levels.push_back(j);
@@ -69,10 +72,8 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
   WaveletDecomposition d =
       LiftingTransform(s.hierarchy, options.lifting).analyze(level_ordered_positions(s.hierarchy, mesh), false);
   s.seconds_analysis = seconds_since(t0);
-  RoughnessOptions ropt = options.roughness;
   ropt.keep_edge_values = false;  // only the vertex values make features
   ropt.vertex_rings = false;      // growing and merging need edges and the faces across them
-  if (ropt.length_scale <= 0) ropt.length_scale = mean_half_edge_length(mesh);
 
   std::vector<Measure> measures = options.features;
   auto column = [&](Measure m) {  // the place of m in `measures`, added if missing

@@ -3,6 +3,7 @@
 #include "test_helpers.hpp"
 
 #include <rugosa/errors.hpp>
+#include <rugosa/examples.hpp>
 #include <rugosa/io.hpp>
 
 #include <algorithm>
@@ -261,6 +262,25 @@ TEST_F(Cli, AMeshWithoutFacesGetsNoRemeshHint) {
   EXPECT_TRUE(fs::is_empty(dir_ / "out"));
 }
 
+// A semi-regular mesh whose vertices all sit at one point has no length scale for the measures: one line
+// naming the file, and no output. The wavelet analysis alone still runs.
+TEST_F(Cli, AMeshOfOnePointHasNoLengthScale) {
+  rugosa::TriangleMesh m = rugosa::make_example(rugosa::ExampleShape::Sphere, {.levels = 2}).mesh;
+  for (rugosa::Vec3& p : m.positions) p = rugosa::Vec3(1, 2, 3);
+  const fs::path point = dir_ / "point.off";
+  rugosa::write_mesh(point, m);
+  for (const std::string command : {"roughness", "segment"}) {
+    const CliResult r =
+        run(command + " \"" + point.string() + "\" -o \"" + (dir_ / "out" / command).string() + "\"");
+    EXPECT_EQ(r.code, 2) << command;
+    EXPECT_EQ(r.err, "rugosa: error: " + point.string() +
+                         ": every edge has zero length (the vertices of each face coincide)\n")
+        << command;
+  }
+  EXPECT_TRUE(fs::is_empty(dir_ / "out"));
+  EXPECT_EQ(run("analyze \"" + point.string() + "\" -o \"" + (dir_ / "a").string() + "\"").code, 0);
+}
+
 // Counts of one say so: "1 face", not "1 faces".
 TEST_F(Cli, ACountOfOneIsSingular) {
   const fs::path triangle = dir_ / "triangle.off";
@@ -336,8 +356,14 @@ TEST_F(Cli, AnalyzeSynthesizeRoundTripAndSummary) {
     ASSERT_EQ(r.code, 0) << r.err;
     const auto rebuilt = rugosa::read_mesh(back).mesh;
     ASSERT_EQ(rebuilt.triangles, input.triangles);  // input order restored
-    for (rugosa::Index v = 0; v < input.num_vertices(); ++v)
+    std::size_t same = 0;
+    for (rugosa::Index v = 0; v < input.num_vertices(); ++v) {
       EXPECT_LE((rebuilt.positions[v] - input.positions[v]).norm(), 1e-12 * diag) << options;
+      same += rebuilt.positions[v] == input.positions[v];
+    }
+    // The summary tells how many vertices the files give back bit for bit.
+    EXPECT_EQ(summary["reconstruction"]["vertices"], input.num_vertices());
+    EXPECT_EQ(summary["reconstruction"]["bit_for_bit"].get<std::size_t>(), same) << options;
   }
   // A folder that is not an analysis, and a flat mesh.
   CliResult r = run("synthesize \"" + dir_.string() + "\" -o \"" + (dir_ / "x.off").string() + "\"");

@@ -101,6 +101,128 @@ TEST(Lifting, PerfectReconstructionForEveryCombination) {
   }
 }
 
+namespace {
+
+// P_m(x), added up as the library adds it (stencil order), so that it has the same bits.
+Vec3 predicted(const LiftingTransform& t, int j, Index e, std::span<const Vec3> x) {
+  const Stencil s = t.stencil(j, e);
+  Vec3 p = Vec3::Zero();
+  for (std::size_t i = 0; i < s.vertices.size(); ++i) p += s.weights[i] * x[s.vertices[i]];
+  return p;
+}
+
+// Whether some double y within 8 units in the last place of y0 gives rebuild(y) == want.
+template <typename Rebuild>
+bool some_double_rebuilds(double want, double y0, Rebuild rebuild) {
+  double up = y0, down = y0;
+  for (int step = 0; step <= 8;
+       ++step, up = std::nextafter(up, HUGE_VAL), down = std::nextafter(down, -HUGE_VAL))
+    if (rebuild(up) == want || rebuild(down) == want) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST(Lifting, WithoutUpdateEveryCoordinateComesBackBitForBitUnlessNoCoefficientCan) {
+  // x_m - P_m is not always a double (x_m near 0 and P_m twice as far from it, say), and then no coefficient
+  // gives x_m back: synthesis gets the nearest it can, fl(fl(x_m - P_m) + P_m). The analysis predicts every
+  // finer level from those rebuilt vertices, as synthesis does, so each such coordinate costs only itself.
+  std::size_t limited = 0, total = 0;
+  for (const TriangleMesh& mesh : corpus()) {
+    const SubdivisionHierarchy h = recover_hierarchy(mesh);
+    const std::vector<Vec3> x = level_ordered_positions(h, mesh);
+    for (Prediction p : kPredictions)
+      for (LiftingOrder o : kOrders)
+        for (bool normalize : {false, true}) {
+          const LiftingTransform t(h, {.predict = p, .order = o, .normalize = normalize});
+          const WaveletDecomposition d = t.analyze(x), without_input = t.analyze(std::vector<Vec3>(x), false);
+          EXPECT_EQ(without_input.coefficients, d.coefficients);
+          // The approximations are the input's own vertices, also where synthesis cannot give them back.
+          for (int j = 0; j <= h.depth(); ++j)
+            ASSERT_EQ(d.approximations[j],
+                      std::vector<Vec3>(x.begin(), x.begin() + h.levels[j].num_vertices));
+          for (int j = 0; j < h.depth(); ++j) ASSERT_EQ(without_input.approximations[j], d.approximations[j]);
+          const std::vector<Vec3> y = t.synthesize(d);
+          for (Index v = 0; v < h.levels[0].num_vertices; ++v) ASSERT_EQ(y[v], x[v]);
+          for (int j = 0; j < h.depth(); ++j)
+            for (Index e = 0; e < h.levels[j].edges.size(); ++e) {
+              const Index m = h.levels[j].num_vertices + e;
+              const Vec3 pm = predicted(t, j, e, y);  // from the rebuilt even vertices
+              for (int c = 0; c < 3; ++c) {
+                const double nearest = (x[m][c] - pm[c]) + pm[c];
+                ASSERT_EQ(y[m][c], nearest) << to_string(p) << " level " << j << " vertex " << m;
+                limited += nearest != x[m][c];
+                ++total;
+              }
+            }
+        }
+  }
+  // The corpus has such coordinates (its meshes cross the coordinate planes): 1,692, under 1% of them.
+  EXPECT_GT(limited, 0u);
+}
+
+TEST(Lifting, EveryLiftingStepIsUndoneBitForBitWhereADoubleCanBe) {
+  // With an update, the analysis runs from fine to coarse, so a vertex that cannot be rebuilt at a coarse
+  // level changes the finer ones. Each step taken alone, though, is undone exactly wherever some double
+  // allows: the update of each coordinate is chosen, within a few units in the last place, to be undone
+  // exactly.
+  std::size_t exact = 0, total = 0;
+  for (const TriangleMesh& mesh : corpus()) {
+    const SubdivisionHierarchy h = recover_hierarchy(mesh);
+    const std::vector<Vec3> input = level_ordered_positions(h, mesh);
+    for (Prediction p : kPredictions)
+      for (Update u : {Update::Mean, Update::LeastSquares})
+        for (LiftingOrder o : kOrders) {
+          if (!valid(p, u)) continue;
+          const LiftingTransform t(h, {.predict = p, .update = u, .order = o});
+          const WaveletDecomposition d = t.analyze(input);
+          for (int j = 0; j < h.depth(); ++j) {
+            const std::vector<Vec3>& before = d.approximations[j + 1];  // the step's input, M^{j+1}
+            const std::vector<Vec3>& lambda = d.approximations[j];
+            const std::vector<Vec3>& gamma = d.coefficients[j];
+            const auto& edges = h.levels[j].edges;
+            const Index nv = h.levels[j].num_vertices;
+            // Sums over the edges at each even vertex, in edge order, as synthesis adds them.
+            std::vector<Vec3> sum(nv, Vec3::Zero());
+            std::vector<double> weight(nv, 0.0);
+            const bool pu = o == LiftingOrder::PredictUpdate;
+            for (Index e = 0; e < edges.size(); ++e)
+              for (int k = 0; k < 2; ++k) {
+                const double s = t.update_weight(j, e, k);
+                sum[edges[e][k]] += s * (pu ? gamma[e] : before[nv + e]);
+                weight[edges[e][k]] += s;
+              }
+            for (Index v = 0; v < nv; ++v)
+              for (int c = 0; c < 3; ++c) {
+                const double want = before[v][c], sc = sum[v][c], w = weight[v] + 1.0;
+                auto rebuild = [&](double l) { return pu ? l - sc : w * l - sc; };
+                const bool ok = rebuild(lambda[v][c]) == want;
+                if (!ok) {
+                  ASSERT_FALSE(some_double_rebuilds(want, lambda[v][c], rebuild))
+                      << to_string(p) << " level " << j;
+                }
+                exact += ok;
+                ++total;
+              }
+            // The prediction reads the even vertices as synthesis has them then: M^{j+1}'s (pu) or lambda
+            // (up).
+            std::vector<Vec3> evens(before.begin(), before.end());
+            if (!pu) std::copy(lambda.begin(), lambda.end(), evens.begin());
+            for (Index e = 0; e < edges.size(); ++e) {
+              const Vec3 pm = predicted(t, j, e, evens);
+              for (int c = 0; c < 3; ++c) {
+                const double want = before[nv + e][c];
+                EXPECT_EQ(gamma[e][c] + pm[c], (want - pm[c]) + pm[c]);
+                exact += gamma[e][c] + pm[c] == want;
+                ++total;
+              }
+            }
+          }
+        }
+  }
+  EXPECT_GT(exact, total * 9 / 10);
+}
+
 TEST(Lifting, AnalysisWithoutTheInputLevelIsTheSameOtherwise) {
   const TriangleMesh mesh = corpus().front();
   const SubdivisionHierarchy h = recover_hierarchy(mesh);
@@ -113,6 +235,20 @@ TEST(Lifting, AnalysisWithoutTheInputLevelIsTheSameOtherwise) {
   EXPECT_EQ(a.coefficients, b.coefficients);
   for (int j = 0; j < h.depth(); ++j) EXPECT_EQ(a.approximations[j], b.approximations[j]) << j;
   EXPECT_EQ(t.synthesize(b), t.synthesize(a));  // synthesis never reads approximations
+}
+
+TEST(Lifting, AMeshWithoutLevelsIsItsOwnBase) {
+  const TriangleMesh tetra = test::tetrahedron();  // no 1-to-4 structure: depth 0
+  const SubdivisionHierarchy h = recover_hierarchy(tetra);
+  ASSERT_EQ(h.depth(), 0);
+  for (Update u : kUpdates)
+    for (bool keep : {true, false}) {
+      const LiftingTransform t(h, {.update = u});
+      const WaveletDecomposition d = t.analyze(tetra.positions, keep);
+      EXPECT_EQ(d.base, tetra.positions);
+      EXPECT_TRUE(d.coefficients.empty());
+      EXPECT_EQ(t.synthesize(d), tetra.positions);
+    }
 }
 
 TEST(Lifting, LeastSquaresNeedsMidpoint) {

@@ -301,6 +301,44 @@ TEST(Roughness, MeanHalfEdgeLengthOfAGrid) {
   EXPECT_EQ(mean_half_edge_length(TriangleMesh{}), 0.0);
 }
 
+TEST(Roughness, LengthScaleIsRefusedWhereTheMeasuresWouldUnderOrOverflow) {
+  const TriangleMesh grid = test::grid(3);
+  EXPECT_EQ(roughness_length_scale(grid), mean_half_edge_length(grid));
+  auto scaled = [&](double f) {
+    TriangleMesh m = grid;
+    for (Vec3& p : m.positions) p *= f;
+    return m;
+  };
+  EXPECT_NO_THROW(roughness_length_scale(scaled(1e-55)));
+  EXPECT_NO_THROW(roughness_length_scale(scaled(1e55)));
+  for (double f : {0.0, 1e-70, 1e-300, 1e70, 1e300})
+    EXPECT_THROW(roughness_length_scale(scaled(f)), MeshError) << f;
+  // Every level of the example's measures stays finite at both ends of the accepted range.
+  for (double f : {1e-55, 1e55}) {
+    Example ex = make_example(ExampleShape::Sphere, {.levels = 3});
+    for (Vec3& p : ex.mesh.positions) p *= f;
+    const SubdivisionHierarchy h = recover_hierarchy(ex.mesh);
+    const WaveletDecomposition d = analyze(h, ex.mesh);
+    for (int j = 0; j < h.depth(); ++j) {
+      const LevelRoughness r = level_roughness(h, ex.mesh, d, j, all_measures(), {});
+      for (const std::vector<double>& values : r.vertex)
+        for (double v : values) ASSERT_TRUE(std::isfinite(v)) << f << " level " << j;
+    }
+  }
+  auto message = [&](double f) {
+    try {
+      roughness_length_scale(scaled(f));
+    } catch (const MeshError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message(0.0), "every edge has zero length (the vertices of each face coincide)");
+  // Lengths that underflow to 0 are not coincident vertices.
+  EXPECT_EQ(message(1e-300).rfind("mean edge length 0: the roughness measures need it between", 0), 0u)
+      << message(1e-300);
+}
+
 TEST(Roughness, VertexMeansOfSeveralListsEqualOneAtATime) {
   // edge_to_vertex_means() scatters edge values to both ends in edge order; each vertex must get exactly (to the
   // bit) the mean over its vertex_edges list, for one to five lists (its two threads take the lists by pairs).

@@ -1,7 +1,8 @@
 #pragma once
 /// \file lifting.hpp
 /// Lifting-scheme wavelet analysis and synthesis of semi-regular meshes (Roudet et al. 2007, section 3):
-/// split (the hierarchy's even and odd vertices), predict (P), optional update (U), and back, exactly.
+/// split (the hierarchy's even and odd vertices), predict (P), optional update (U), and back: bit for bit,
+/// but for coordinates that no double coefficient can give back (LiftingTransform::analyze()).
 ///
 /// Analysis from M^{j+1} to M^j, order predict-then-update (pu):
 ///   gamma_m = x_m - P_m(x_even)                    for every odd vertex m (one per edge of M^j)
@@ -12,8 +13,10 @@
 #include <rugosa/hierarchy.hpp>
 #include <rugosa/mesh.hpp>
 
+#include <array>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace rugosa {
@@ -80,7 +83,13 @@ class LiftingTransform {
   /// \throw InvalidArgument for Update::LeastSquares with a prediction other than Midpoint.
   LiftingTransform(const SubdivisionHierarchy& hierarchy, const LiftingOptions& options = {});
 
-  /// Decomposes the level-ordered positions of M^J (size V_J).
+  /// Decomposes the level-ordered positions of M^J (size V_J). synthesize() gives each coordinate x_m back
+  /// bit for bit when x_m - P_m is a double (always when P_m / 2 <= x_m <= 2 P_m); otherwise no coefficient
+  /// can, and it gives the nearest it can, fl(fl(x_m - P_m) + P_m). Without update, the analysis predicts
+  /// each level from the vertices as synthesis rebuilds them, so such a coordinate changes nothing else. With
+  /// an update, each update is chosen (within a few units in the last place) so that synthesis undoes it
+  /// exactly where a double can; the analysis runs from fine to coarse then, so a coordinate that cannot be
+  /// rebuilt moves the finer ones.
   WaveletDecomposition analyze(std::span<const Vec3> positions) const;
   /// The same, transforming `positions` in place (pass an rvalue to save a copy of the input). With
   /// `keep_input` false, approximations[J] (the input itself, the largest of them) is left empty.
@@ -108,6 +117,8 @@ class LiftingTransform {
     std::vector<double> integral;    // I_{j,v}, V_j entries (Update::Mean)
   };
   void predict(const Level& level, std::span<Vec3> x, double sign) const;
+  void predict_closed_loop(const Level& level, std::span<Vec3> x, double scale, std::span<Vec3> coefficients,
+                           std::array<std::vector<std::pair<Index, Vec3>>, 2>& replaced) const;
   LiftingOptions options_;
   std::vector<Level> levels_;  // levels_[j]: M^j -> M^{j+1}
 };

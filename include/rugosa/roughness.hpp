@@ -120,10 +120,15 @@ std::vector<Vec3> vertex_normals(const TriangleMesh& mesh);
 /// meshes; the sum in a fixed order, so the same bits on any machine).
 double mean_half_edge_length(const TriangleMesh& mesh);
 
+/// mean_half_edge_length(mesh) as the l of the measures, checked: the measures multiply up to four lengths,
+/// so l must lie between 2^-200 and 2^200 (about 6e-61 and 1.6e60). \throw MeshError otherwise (also when
+/// every edge has zero length: the vertices of each face coincide).
+double roughness_length_scale(const TriangleMesh& mesh);
+
 /// Options of level_roughness().
 struct RoughnessOptions {
   double stretch = 5.0;       ///< the log_norm stretch factor
-  double length_scale = 0.0;  ///< the l of the norm measures; 0: mean_half_edge_length(input)
+  double length_scale = 0.0;  ///< the l of the norm measures; 0: roughness_length_scale(input)
   /// false: LevelRoughness::edge is left empty, its values freed as soon as the vertex means are made (8 bytes per
   /// edge and wavelet measure less at the peak).
   bool keep_edge_values = true;

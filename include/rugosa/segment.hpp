@@ -64,8 +64,9 @@ struct Segmentation {
   double seconds_hierarchy = 0, seconds_analysis = 0;
 };
 
-/// Runs the pipeline. \throw NotSemiRegular when the mesh has no subdivision level; MeshError when it is not a
-/// manifold triangle mesh (the message of validate()); InvalidArgument for bad options.
+/// Runs the pipeline. \throw NotSemiRegular when the mesh has no subdivision level; MeshError when it is not
+/// a manifold triangle mesh (the message of validate()) or has no length scale for the measures
+/// (roughness_length_scale()); InvalidArgument for bad options.
 Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options = {});
 
 /// The final region of every input face at level L of s, in input face order: each input face takes the region of
