@@ -4,13 +4,14 @@
 #include <rugosa/examples.hpp>
 #include <rugosa/io.hpp>
 
-#include <bit>
-#include <fstream>
-#include <cstring>
-#include <sys/stat.h>
-#include <thread>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <bit>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <thread>
 
 using namespace rugosa;
 
@@ -363,4 +364,87 @@ TEST(Render, PngOfATetrahedron) {
   EXPECT_EQ(static_cast<unsigned char>(head[23]), 48u);
   std::filesystem::remove(path);
   EXPECT_THROW(render(m, std::vector<Rgb>(3), {}), InvalidArgument);
+}
+
+// Files broken at random: flipped bytes, cut ends, pasted pieces, numbers that overflow, huge counts. Every
+// one reads or fails with an InputError whose message names the file; none crashes, hangs or throws anything
+// else (the suite also runs under AddressSanitizer). The mutations are drawn from a fixed seed: the same
+// files on every run.
+TEST(Readers, BrokenFilesReadOrFailWithTheirName) {
+  const TriangleMesh m = make_example(ExampleShape::Sphere, {.levels = 1}).mesh;
+  const std::pair<std::string, std::string> seeds[] = {
+      {encode_mesh(m, MeshFormat::Off), "x.off"},
+      {encode_mesh(m, MeshFormat::Obj), "x.obj"},
+      {encode_mesh(m, MeshFormat::Ply), "x.ply"},
+      {encode_mesh(m, MeshFormat::Ply, {}, {.binary = false}), "x.ply"},
+      {encode_mesh(m, MeshFormat::Ply, {}, {.precision = Precision::Float32}), "x.ply"},
+      {encode_mesh(m, MeshFormat::Stl), "x.stl"},
+      {encode_mesh(m, MeshFormat::Stl, {}, {.binary = false}), "x.stl"}};
+  const std::string tokens[] = {"4294967295",
+                                "-1",
+                                "1e308",
+                                "1e999",
+                                "nan",
+                                "inf",
+                                "99999999999999999999",
+                                "0",
+                                "2147483648",
+                                "\n",
+                                " ",
+                                "#",
+                                "element vertex 1000000000\n",
+                                "property list uchar int vertex_indices\n",
+                                "end_header\n",
+                                "f 1 2 3\n",
+                                "v 1 2 3\n",
+                                "3 0 0 0\n",
+                                "solid",
+                                "facet normal 0 0 0\n",
+                                "vertex 0 0 0\n",
+                                "format binary_big_endian 1.0\n",
+                                "property double x\n",
+                                std::string(1, '\0')};
+  std::mt19937_64 rng(20261221);
+  std::size_t read = 0, refused = 0;
+  for (int it = 0; it < 20000; ++it) {
+    const auto& [seed, name] = seeds[rng() % std::size(seeds)];
+    std::string b = seed;
+    for (int k = 0, edits = 1 + static_cast<int>(rng() % 4); k < edits; ++k) {
+      const std::size_t pos = b.empty() ? 0 : rng() % b.size();
+      switch (rng() % 6) {
+        case 0:
+          if (!b.empty()) b[pos] = static_cast<char>(rng());
+          break;
+        case 1:
+          if (!b.empty()) b[pos] = static_cast<char>(b[pos] ^ (1 << (rng() % 8)));
+          break;
+        case 2:
+          b.erase(pos, rng() % 16);
+          break;
+        case 3:
+          b.insert(pos, tokens[rng() % std::size(tokens)]);
+          break;
+        case 4:
+          b.resize(pos);
+          break;
+        default:
+          b.insert(pos, b.substr(b.empty() ? 0 : rng() % b.size(), rng() % 64));
+          break;
+      }
+    }
+    const ReadOptions options{.triangulate = rng() % 2 == 0, .attributes = rng() % 2 == 0};
+    try {
+      const MeshFile f = read_mesh_from_memory(b, name, options);
+      for (const Triangle& t : f.mesh.triangles)
+        for (Index v : t) ASSERT_LT(v, f.mesh.num_vertices()) << "mutation " << it;
+      ++read;
+    } catch (const InputError& e) {
+      ASSERT_EQ(std::string(e.what()).rfind(name + ":", 0), 0u) << e.what();
+      ASSERT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+      ++refused;
+    }
+  }
+  // Most mutations break the file; some leave it readable (a changed digit, say).
+  EXPECT_GT(read, 100u);
+  EXPECT_GT(refused, 10000u);
 }

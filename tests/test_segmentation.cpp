@@ -374,6 +374,73 @@ TEST(Segment, DegenerateRequests) {
   for (const auto& L : many.levels) EXPECT_LE(L.clustering.count, 50);
 }
 
+// Semi-regular meshes damaged at random (a face flipped, removed, duplicated or rewired, a vertex moved onto
+// another, made NaN or left isolated, faces shuffled, the mesh shrunk to nothing) through the whole pipeline,
+// with random lifting options: each either segments, every input face labelled at every level, or fails with
+// one of rugosa's errors. Never a crash or another exception (the suite also runs under AddressSanitizer).
+TEST(Segment, DamagedMeshesSegmentOrFailWithRugosasErrors) {
+  std::vector<TriangleMesh> seeds;
+  for (const std::string& name : example_shape_names())
+    for (int levels : {1, 2, 3})
+      seeds.push_back(make_example(parse_example_shape(name), {.levels = levels}).mesh);
+  std::mt19937_64 rng(20261221);
+  std::size_t segmented = 0, refused = 0;
+  for (int it = 0; it < 400; ++it) {
+    TriangleMesh m = seeds[rng() % seeds.size()];
+    for (int k = 0, edits = 1 + static_cast<int>(rng() % 3); k < edits && m.num_faces() > 0; ++k) {
+      const std::size_t f = rng() % m.num_faces(), nv = m.num_vertices();
+      switch (rng() % 9) {
+        case 0:
+          std::swap(m.triangles[f][0], m.triangles[f][1]);
+          break;
+        case 1:
+          m.triangles.erase(m.triangles.begin() + static_cast<std::ptrdiff_t>(f));
+          break;
+        case 2:
+          m.triangles.push_back(m.triangles[f]);
+          break;
+        case 3:
+          m.triangles[f][rng() % 3] = static_cast<Index>(rng() % nv);
+          break;
+        case 4:
+          m.positions[rng() % nv].x() = std::nan("");
+          break;
+        case 5:
+          m.positions[rng() % nv] = m.positions[rng() % nv];
+          break;
+        case 6:
+          m.positions.push_back({1, 2, 3});
+          break;
+        case 7:
+          std::shuffle(m.triangles.begin(), m.triangles.end(), rng);
+          break;
+        default:
+          for (Vec3& p : m.positions) p *= 1e-300;
+          break;
+      }
+    }
+    SegmentOptions o;
+    o.lifting.predict = static_cast<Prediction>(rng() % 4);
+    o.lifting.update = o.lifting.predict == Prediction::Midpoint ? static_cast<Update>(rng() % 3)
+                                                                 : static_cast<Update>(rng() % 2);
+    o.lifting.order = static_cast<LiftingOrder>(rng() % 2);
+    try {
+      const Segmentation s = segment(m, o);
+      for (const LevelSegmentation& L : s.levels) {
+        const std::vector<int> labels = labels_on_input(s, L);
+        ASSERT_EQ(labels.size(), m.num_faces());
+        for (int label : labels)
+          ASSERT_TRUE(label >= 0 && label < L.merged.regions.count) << "mutation " << it;
+      }
+      ++segmented;
+    } catch (const Error&) {
+      ++refused;
+    }
+  }
+  EXPECT_GT(segmented, 20u);
+  EXPECT_GT(refused, 100u);
+}
+
 TEST(Compare, ExactValuesOnTwoTriangles) {
   // Two triangles of equal area: a splits them, b does not.
   const TriangleMesh m = test::square();
