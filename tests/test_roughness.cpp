@@ -313,16 +313,19 @@ TEST(Roughness, LengthScaleIsRefusedWhereTheMeasuresWouldUnderOrOverflow) {
   EXPECT_NO_THROW(roughness_length_scale(scaled(1e55)));
   for (double f : {0.0, 1e-70, 1e-300, 1e70, 1e300})
     EXPECT_THROW(roughness_length_scale(scaled(f)), MeshError) << f;
-  // Every level of the example's measures stays finite at both ends of the accepted range.
-  for (double f : {1e-55, 1e55}) {
+  // Every level of the example's measures stays finite at both ends of the accepted range (mean edge length
+  // 2^-199 and 2^199).
+  for (double target : {std::ldexp(1.0, -199), std::ldexp(1.0, 199)}) {
     Example ex = make_example(ExampleShape::Sphere, {.levels = 3});
+    const double f = target / mean_half_edge_length(ex.mesh);
     for (Vec3& p : ex.mesh.positions) p *= f;
+    ASSERT_NO_THROW(roughness_length_scale(ex.mesh)) << target;
     const SubdivisionHierarchy h = recover_hierarchy(ex.mesh);
     const WaveletDecomposition d = analyze(h, ex.mesh);
     for (int j = 0; j < h.depth(); ++j) {
       const LevelRoughness r = level_roughness(h, ex.mesh, d, j, all_measures(), {});
       for (const std::vector<double>& values : r.vertex)
-        for (double v : values) ASSERT_TRUE(std::isfinite(v)) << f << " level " << j;
+        for (double v : values) ASSERT_TRUE(std::isfinite(v)) << target << " level " << j;
     }
   }
   auto message = [&](double f) {
