@@ -233,6 +233,18 @@ const char* to_string(Update u) {
 }
 const char* to_string(LiftingOrder o) { return o == LiftingOrder::PredictUpdate ? "pu" : "up"; }
 
+namespace {
+// 1 + S_v, S_v = sum of s_{v,m} over the edges at v, in edge order.
+std::vector<double> update_totals(const std::vector<std::array<Index, 2>>& edges,
+                                  const std::vector<double>& update, Index num_even) {
+  std::vector<double> totals(num_even, 0.0);
+  for (Index e = 0; e < edges.size(); ++e)
+    for (int k = 0; k < 2; ++k) totals[edges[e][k]] += update[2 * e + k];
+  for (double& t : totals) t += 1.0;
+  return totals;
+}
+}  // namespace
+
 LiftingTransform::LiftingTransform(const SubdivisionHierarchy& h, const LiftingOptions& options) : options_(options) {
   if (options.update == Update::LeastSquares && options.predict != Prediction::Midpoint)
     throw InvalidArgument("the lsq update is derived for midpoint prediction only (use --update mean)");
@@ -295,6 +307,9 @@ LiftingTransform::LiftingTransform(const SubdivisionHierarchy& h, const LiftingO
       fine = std::move(coarse);
     }
   }
+  // The update-first order divides by 1 + S_v, which depends on the connectivity only.
+  if (options.update != Update::None && options.order == LiftingOrder::UpdatePredict)
+    for (Level& L : levels_) L.update_total = update_totals(L.edges, L.update, L.num_even);
 }
 
 Stencil LiftingTransform::stencil(int j, Index e) const {
@@ -336,15 +351,6 @@ std::vector<Vec3> update_sums(const std::vector<std::array<Index, 2>>& edges,
   for (Index e = 0; e < edges.size(); ++e)
     for (int k = 0; k < 2; ++k) sums[edges[e][k]] += update[2 * e + k] * x[num_even + e];
   return sums;
-}
-// 1 + S_v, S_v = sum of s_{v,m} over the edges at v, in edge order.
-std::vector<double> update_totals(const std::vector<std::array<Index, 2>>& edges,
-                                  const std::vector<double>& update, Index num_even) {
-  std::vector<double> totals(num_even, 0.0);
-  for (Index e = 0; e < edges.size(); ++e)
-    for (int k = 0; k < 2; ++k) totals[edges[e][k]] += update[2 * e + k];
-  for (double& t : totals) t += 1.0;
-  return totals;
 }
 }  // namespace
 
@@ -414,10 +420,9 @@ WaveletDecomposition LiftingTransform::analyze(std::vector<Vec3> x, bool keep_in
     if (!pu) {
       // lambda_v = (x_v + T_v) / (1 + S_v), T_v = sum s x_m, S_v = sum s: a weighted average, so affine
       // invariant. Synthesis: x_v = (1 + S_v) lambda_v - T_v.
-      const std::vector<double> total = update_totals(L.edges, L.update, L.num_even);
       const std::vector<Vec3> sum = update_sums(L.edges, L.update, x, L.num_even);
       for (Index v = 0; v < L.num_even; ++v) {
-        const double w = total[v];
+        const double w = L.update_total[v];
         for (int c = 0; c < 3; ++c) {
           const double t = sum[v][c];
           x[v][c] = rebuildable(x[v][c], (x[v][c] + t) / w, [&](double y) { return w * y - t; });
@@ -465,9 +470,8 @@ std::vector<Vec3> LiftingTransform::synthesize(const WaveletDecomposition& d) co
     }
     predict(L, x, +1.0);
     if (!L.update.empty() && !pu) {
-      const std::vector<double> total = update_totals(L.edges, L.update, L.num_even);
       const std::vector<Vec3> sum = update_sums(L.edges, L.update, x, L.num_even);
-      for (Index v = 0; v < L.num_even; ++v) x[v] = total[v] * x[v] - sum[v];
+      for (Index v = 0; v < L.num_even; ++v) x[v] = L.update_total[v] * x[v] - sum[v];
     }
   }
   return x;

@@ -81,14 +81,21 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
   for (Index f = 0; f < fine.size(); ++f)
     first_sample[f + 1] = first_sample[f] + (std::size_t{1} << (2 * depth_of(f)));
   std::vector<Vec3> reference(first_sample.back());
+  // The input face each sample was nearest to when last refreshed: the next query's hint. The repairs below
+  // move vertices a little at a time and refresh the same faces again and again (on a mesh with many folds,
+  // such as CGAL's cheese.off, tens of millions of queries), and a query whose hint is already the nearest
+  // face only has to rule the others out. The answer does not depend on the hint.
+  std::vector<Index> sample_face(first_sample.back(), kInvalidIndex);
   auto refresh = [&](Index f, Index hint = kInvalidIndex) {
     thread_local std::vector<Vec3> points;
     const Triangle& t = fine[f];
     descendant_centroids(x[t[0]], x[t[1]], x[t[2]], depth_of(f), points);
     for (std::size_t k = 0; k < points.size(); ++k) {
-      const Surface::Hit hit = surface.closest(points[k], hint);
-      reference[first_sample[f] + k] = surface.normal_at(hit);
-      hint = hit.face;
+      const std::size_t i = first_sample[f] + k;
+      const Surface::Hit hit =
+          surface.closest(points[k], sample_face[i] != kInvalidIndex ? sample_face[i] : hint);
+      reference[i] = surface.normal_at(hit);
+      sample_face[i] = hint = hit.face;
     }
     return hint;
   };
@@ -265,14 +272,20 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
         for (Index g : region) refresh(g);
       }
     }
-    // Last, for strips that still fold over a thin part: each such face, with four rings of vertices around it
-    // (boundary vertices stay), is smoothed off the surface, every vertex to its neighbours' centroid at once, up
-    // to 30 times; the iteration where the fewest of the faces around them fold is kept (none if no iteration
-    // folds fewer). Measured in docs/benchmarks.md.
+    // Last, for strips that still fold over a thin part: each such face, with four rings of vertices around
+    // it (boundary vertices stay), is smoothed off the surface, every vertex to its neighbours' centroid at
+    // once, up to 30 times; the iteration where the fewest of the faces around them fold is kept (none if no
+    // iteration folds fewer). Measured in docs/benchmarks.md. Each try refreshes the faces around the patch
+    // 30 times, and most tries change nothing (on CGAL's cheese.off, 95% of 11,000 tries, 3 minutes): the
+    // tries stop once they have refreshed 16 times as many faces as the level has, or 2^23 on a smaller level
+    // (about 1,500 tries of 200 faces; the demo meshes need at most 2.4 million, bones.off), so that such a
+    // mesh costs seconds. Counted in faces, not time, so that the result does not depend on the machine.
     constexpr int kSmoothRings = 4, kSmoothIterations = 30;
+    const std::size_t smooth_budget = std::max<std::size_t>(16 * fine.size(), std::size_t{1} << 23);
+    std::size_t refreshed = 0;
     std::vector<Index> patch;
     std::vector<Vec3> best, next;
-    for (Index f = 0; f < fine.size(); ++f) {
+    for (Index f = 0; f < fine.size() && refreshed < smooth_budget; ++f) {
       if (!face_folds(f)) continue;
       const Triangle t = fine[f];
       patch.assign(t.begin(), t.end());
@@ -295,6 +308,7 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
         for (Index v : patch) next.push_back(neighbour_centroid(v));
         for (std::size_t i = 0; i < patch.size(); ++i) x[patch[i]] = next[i];
         for (Index g : region) refresh(g);
+        refreshed += region.size();
         if (const auto c = folding(); c < best_count) {
           best_count = c;
           best = next;

@@ -115,6 +115,7 @@ class LiftingTransform {
     std::vector<double> weights;
     std::vector<double> update;      // 2 per edge
     std::vector<double> integral;    // I_{j,v}, V_j entries (Update::Mean)
+    std::vector<double> update_total;  // 1 + S_v, V_j entries (with an update, order UpdatePredict)
   };
   void predict(const Level& level, std::span<Vec3> x, double sign) const;
   void predict_closed_loop(const Level& level, std::span<Vec3> x, double scale, std::span<Vec3> coefficients,
