@@ -17,28 +17,26 @@ namespace rugosa::cli {
 RemeshResult remesh_with_progress(const TriangleMesh& input, const std::string& source, RemeshOptions options) {
   require_manifold(input, source);  // here, for a message with the file name; remesh() need not check again
   options.check_manifold = false;
-  {
-    // Shown once the remeshing has taken a second: a small mesh with many folds can take longer than a large
-    // smooth one, so the input's size does not tell.
-    const bool tty = isatty(fileno(stderr)) != 0;
-    auto last = std::make_shared<int>(-1);  // the percentage shown last
-    const auto start = std::chrono::steady_clock::now();
-    auto slow = [start] { return std::chrono::steady_clock::now() - start >= std::chrono::seconds(1); };
-    options.restarted = [tty, last, slow](const std::string& why) {
-      if (!slow()) return;
-      std::fprintf(stderr, "%srugosa: %s\n", tty && *last >= 0 && *last < 100 ? "\n" : "", why.c_str());
-      *last = -1;
-    };
-    options.progress = [tty, last, slow](double f) {
-      const int pc = static_cast<int>(f * 100);
-      if (!slow() || pc == *last || (!tty && pc / 25 == *last / 25 && pc != 100)) return;
-      *last = pc;
-      const int bar = pc * 30 / 100;
-      std::fprintf(stderr, "%srugosa: remeshing [%.*s%*s] %3d%%%s", tty ? "\r" : "", bar,
-                   "##############################", 30 - bar, "", pc, tty && pc < 100 ? "" : "\n");
-      std::fflush(stderr);
-    };
-  }
+  // Shown once the remeshing has taken a second: a small mesh with many folds can take longer than a large
+  // smooth one, so the input's size does not tell.
+  const bool tty = isatty(fileno(stderr)) != 0;
+  auto last = std::make_shared<int>(-1);  // the percentage shown last
+  const auto start = std::chrono::steady_clock::now();
+  auto slow = [start] { return std::chrono::steady_clock::now() - start >= std::chrono::seconds(1); };
+  options.restarted = [tty, last, slow](const std::string& why) {
+    if (!slow()) return;
+    std::fprintf(stderr, "%srugosa: %s\n", tty && *last >= 0 && *last < 100 ? "\n" : "", why.c_str());
+    *last = -1;
+  };
+  options.progress = [tty, last, slow](double f) {
+    const int pc = static_cast<int>(f * 100);
+    if (!slow() || pc == *last || (!tty && pc / 25 == *last / 25 && pc != 100)) return;
+    *last = pc;
+    const int bar = pc * 30 / 100;
+    std::fprintf(stderr, "%srugosa: remeshing [%.*s%*s] %3d%%%s", tty ? "\r" : "", bar,
+                 "##############################", 30 - bar, "", pc, tty && pc < 100 ? "" : "\n");
+    std::fflush(stderr);
+  };
   try {
     return remesh(input, options);
   } catch (const MeshError& e) {

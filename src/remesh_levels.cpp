@@ -276,10 +276,11 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
     // it (boundary vertices stay), is smoothed off the surface, every vertex to its neighbours' centroid at
     // once, up to 30 times; the iteration where the fewest of the faces around them fold is kept (none if no
     // iteration folds fewer). Measured in docs/benchmarks.md. Each try refreshes the faces around the patch
-    // 30 times, and most tries change nothing (on CGAL's cheese.off, 95% of 11,000 tries, 3 minutes): the
-    // tries stop once they have refreshed 16 times as many faces as the level has, or 2^23 on a smaller level
+    // 30 times, and most tries change nothing (on CGAL's cheese.off, 95% of 11,000 tries, 150 s): the tries
+    // stop once they have refreshed 16 times as many faces as the level has, or 2^23 on a smaller level
     // (about 1,500 tries of 200 faces; the demo meshes need at most 2.4 million, bones.off), so that such a
-    // mesh costs seconds. Counted in faces, not time, so that the result does not depend on the machine.
+    // level takes tens of seconds, not minutes (cheese.off's finest: 23 s). Counted in faces, not time, so
+    // that the result does not depend on the machine.
     constexpr int kSmoothRings = 4, kSmoothIterations = 30;
     const std::size_t smooth_budget = std::max<std::size_t>(16 * fine.size(), std::size_t{1} << 23);
     std::size_t refreshed = 0;
