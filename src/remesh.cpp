@@ -459,8 +459,8 @@ void unfold(const TriangleMesh& input, const Surface& surface, std::size_t base_
     if (latest_result.mesh.num_faces() == 0) break;  // the kept faces did not decimate to fit max_faces
     latest = &latest_result;
     last = std::move(next_flipped);
-    // Fewer flipped faces, and within the distance target or at most a fifth farther than before the rounds.
-    const double allowed = std::max(options.max_hausdorff_percent, 1.2 * first_max);
+    // Fewer flipped faces, and within the distance target or at most a quarter farther than before.
+    const double allowed = std::max(options.max_hausdorff_percent, 1.25 * first_max);
     if (last.size() < best && latest_result.quality.max_percent <= allowed) {
       best = last.size();
       latest_result.attempts = r.attempts;

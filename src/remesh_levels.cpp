@@ -163,7 +163,17 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
             break;
           case Placement::Quarter: x[v] = 0.75 * closest[e] + 0.25 * predicted[v]; break;
           case Placement::Half: x[v] = 0.5 * closest[e] + 0.5 * predicted[v]; break;
-          case Placement::Prediction: x[v] = predicted[v]; break;
+          case Placement::Prediction: {
+            // Over a coarse base the prediction can overshoot the surface by more than the midpoint lies
+            // off it (CGAL's joint.off: 8% of the diagonal); then straight to the midpoint, the last step.
+            const Vec3 midpoint = (x[edges[e][0]] + x[edges[e][1]]) / 2.0;
+            const Vec3& p = predicted[v];
+            const bool nearer = (surface.closest(p).point - p).squaredNorm() <=
+                                (surface.closest(midpoint).point - midpoint).squaredNorm();
+            if (!nearer) placement[e] = Placement::Midpoint;
+            x[v] = nearer ? p : midpoint;
+            break;
+          }
           default: x[v] = (x[edges[e][0]] + x[edges[e][1]]) / 2.0; break;
         }
         moved.push_back(v);

@@ -205,3 +205,21 @@ TEST(Remesh, TheOutputStaysWithinItsFaceLimit) {
   }
   EXPECT_EQ(remesh(tetras, {.levels = 1, .max_faces = 1600}).mesh.num_faces(), 1600u);
 }
+
+TEST(Remesh, ACoarseCadPartKeepsItsNewVerticesNearTheSurface) {
+  // joint.off: a CAD part of 446 long faces, genus 2, its mean edge a fifth of the diagonal. Over such a base
+  // the Butterfly prediction overshoots the surface by more than an edge's midpoint lies off it; a vertex
+  // stepped back that far was kept at the prediction, 8% of the diagonal off (docs/benchmarks.md, "Session
+  // 20": 37 flipped faces and a Hausdorff maximum of 5.1% before, with the defaults). Now it goes to the
+  // midpoint.
+  const TriangleMesh input = read_mesh(demo_mesh("joint.off")).mesh;
+  const RemeshResult own = remesh(input, {.levels = 1, .base_faces = input.num_faces(), .unfold_rounds = 0});
+  // The input's own faces as the base: the midpoints of its edges lie on it.
+  EXPECT_EQ(own.base.num_faces(), input.num_faces());
+  EXPECT_LT(own.quality.output_to_input_max_percent, 6.0);  // 7.95 before
+  const RemeshResult r = remesh(input);
+  expect_same_topology(input, r.mesh);
+  EXPECT_EQ(r.quality.flipped_faces, 0u);
+  EXPECT_EQ(r.quality.degenerate_faces, 0u);
+  EXPECT_LT(r.quality.max_percent, 4.5);
+}

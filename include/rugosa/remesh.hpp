@@ -37,11 +37,12 @@ struct RemeshOptions {
   /// checked (the CLI checks it itself, for a message that names the file).
   bool check_manifold = true;
   /// Rounds of unfolding (with measure_quality): while faces are flipped, the input is kept as it is (not
-  /// decimated) around the base faces they descend from, and the remeshing starts again with the kept faces on
-  /// top of the base size (within max_faces: the rest is decimated further, while the kept faces are at most half
-  /// the base); kept regions grow from round to round, and the rounds stop when none grows. The result with the
-  /// fewest flipped faces, within max_hausdorff_percent or at most 1.2 times the distance before the rounds, is
-  /// kept (RemeshResult::unfolded). Each round costs about one remeshing, and only when faces are flipped. 0: none.
+  /// decimated) around the base faces they descend from, and the remeshing starts again with the kept faces
+  /// on top of the base size (within max_faces: the rest is decimated further, while the kept faces are at
+  /// most half the base); kept regions grow from round to round, and the rounds stop when none grows. The
+  /// result with the fewest flipped faces, within max_hausdorff_percent or at most 1.25 times the distance
+  /// before the rounds, is kept (RemeshResult::unfolded). Each round costs about one remeshing, and only when
+  /// faces are flipped. 0: none.
   int unfold_rounds = 8;
   /// Called with the fraction done of the current attempt, from 0 to 1 (for a progress bar); may be empty.
   std::function<void(double)> progress;
@@ -76,15 +77,16 @@ struct RemeshResult {
 };
 
 /// Remeshes a manifold triangle mesh into a semi-regular one: a base mesh by topology-preserving quadric edge
-/// collapse (CGAL's Garland-Heckbert), its vertices moved to the input surface; then, `levels` times, a 1-to-4
-/// split whose new vertices are predicted by Zorin's modified Butterfly and moved onto the input along the
-/// normal. Where a face folds (faces away from the input face nearest its centroid, or has no area), its new
-/// vertices step back: closest point, relaxed point, prediction, edge midpoint. Genus, components and boundary
-/// loops are kept. With the automatic base size, a base too coarse for the input's thin parts is doubled until the
-/// Hausdorff distance meets RemeshOptions::max_hausdorff_percent (the best attempt is returned); then, while faces
-/// are flipped, RemeshOptions::unfold_rounds keep the input's own faces in the base where they are.
-/// \throw MeshError for a non-manifold or empty mesh; InvalidArgument for bad options, and for an output that would
-/// pass RemeshOptions::max_faces.
+/// collapse (CGAL's Garland-Heckbert), its vertices moved to the input surface; then, `levels` times, a
+/// 1-to-4 split whose new vertices are predicted by Zorin's modified Butterfly and moved onto the input along
+/// the normal. Where a face folds (faces away from the input face nearest its centroid, or has no area), its
+/// new vertices step back: closest point, relaxed point, prediction (unless the edge midpoint is nearer the
+/// input), edge midpoint. Genus, components and boundary loops are kept. With the automatic base size, a base
+/// too coarse for the input's thin parts is doubled until the Hausdorff distance meets
+/// RemeshOptions::max_hausdorff_percent (the best attempt is returned); then, while faces are flipped,
+/// RemeshOptions::unfold_rounds keep the input's own faces in the base where they are.
+/// \throw MeshError for a non-manifold or empty mesh; InvalidArgument for bad options, and for an output that
+/// would pass RemeshOptions::max_faces.
 RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options = {});
 
 /// The quality of `output` as a remeshing of `input` (see RemeshQuality).
