@@ -206,10 +206,13 @@ int longest_edge(const std::vector<Vec3>& x, const Triangle& t) {
   return k;
 }
 
-// The surface point nearest the midpoint of edge k of f, among the input faces facing the way f and g do.
+// The surface point nearest the midpoint of edge k of f, among the input faces facing the way f and g do; on
+// a boundary edge (no g), the input's boundary point nearest it.
 Vec3 split_point(const TriangleMesh& base, const Surface& surface, Index f, int k, Index g) {
   const Triangle& t = base.triangles[f];
   const Vec3 mid = (base.positions[t[k]] + base.positions[t[(k + 1) % 3]]) / 2.0;
+  if (g == kInvalidIndex)
+    if (const std::optional<Vec3> rim = surface.closest_on_boundary(mid)) return *rim;
   Vec3 facing = raw_normal(base.positions, t);
   if (g != kInvalidIndex) facing += raw_normal(base.positions, base.triangles[g]);
   return surface.closest_facing(mid, facing).point;
@@ -294,8 +297,16 @@ Base make_base(const TriangleMesh& input, const Surface& surface, std::size_t ba
     std::vector<Vec3> reference(base.num_faces());
     for (Index f = 0; f < base.num_faces(); ++f) reference[f] = raw_normal(before, base.triangles[f]);
     const std::vector<Vec3> facing = vertex_normals(base);
-    for (Index v = 0; v < x.size(); ++v)
-      if (!kept[v]) x[v] = surface.closest_facing(x[v], facing[v]).point;
+    // Boundary vertices onto the input's boundary, so that its holes and rims keep their shape.
+    const MeshTopology topo = build_topology(base);
+    std::vector<std::uint8_t> on_boundary(x.size(), 0);
+    for (Index e = 0; e < topo.num_edges(); ++e)
+      if (topo.is_boundary_edge(e)) on_boundary[topo.edges[e][0]] = on_boundary[topo.edges[e][1]] = 1;
+    for (Index v = 0; v < x.size(); ++v) {
+      if (kept[v]) continue;
+      const std::optional<Vec3> rim = on_boundary[v] ? surface.closest_on_boundary(x[v]) : std::nullopt;
+      x[v] = rim ? *rim : surface.closest_facing(x[v], facing[v]).point;
+    }
     for (int pass = 0; pass < 4; ++pass) {
       bool changed = false;
       for (Index f = 0; f < base.num_faces(); ++f)

@@ -52,6 +52,9 @@ class Surface {
   // face is one of several equally near, the angle-weighted pseudo-normal of that edge or vertex (Baerentzen &
   // Aanaes), which does not depend on which of them the query returned. \pre constructed with_normals
   Vec3 normal_at(const Hit& hit) const;
+  // The closest point on the input's boundary (its edges with one face), so that a boundary keeps its shape;
+  // nothing when the input has no boundary. \pre constructed with_normals
+  std::optional<Vec3> closest_on_boundary(const Vec3& p) const;
   const TriangleMesh& mesh() const { return mesh_; }
 
  private:
@@ -61,6 +64,7 @@ class Surface {
   const TriangleMesh& mesh_;
   ClosestPointTree nearest_;
   std::unique_ptr<Rays> rays_;
+  std::unique_ptr<ClosestPointTree> boundary_;  // over the boundary edges, as triangles (a, b, b)
   std::vector<Vec3> face_normals_, edge_normals_, vertex_normals_;
   std::vector<std::array<Index, 3>> face_edges_;
 };

@@ -52,6 +52,15 @@ void refine_level(TriangleMesh& current, const Surface& surface, int level, cons
         if (f != kInvalidIndex) n += raw_normal(current.positions, current.triangles[f]).normalized();
       const Vec3 p = predicted[nv + e];
       edge_normal[e] = n;
+      // A boundary edge's new vertex onto the input's boundary (the prediction follows the boundary curve),
+      // where that is near; as the closest point, so that a fold steps it back to the prediction's side.
+      const std::optional<Vec3> rim =
+          topo.is_boundary_edge(e) ? surface.closest_on_boundary(p) : std::nullopt;
+      if (rim && (*rim - p).norm() <= reach) {
+        x[nv + e] = closest[e] = *rim;
+        placement[e] = Placement::Closest;
+        continue;
+      }
       const Surface::Hit near = surface.closest_facing(p, n, hint);
       hint = near.face;
       closest[e] = near.point;

@@ -108,9 +108,25 @@ void Surface::prepare_normals() {
   const EdgeNumbering numbering = number_edges(mesh_.triangles, mesh_.num_vertices());
   face_edges_ = numbering.face_edges;
   edge_normals_.assign(numbering.edges.size(), Vec3::Zero());
+  std::vector<int> uses(numbering.edges.size(), 0);
   for (Index f = 0; f < nf; ++f)
-    for (Index e : face_edges_[f]) edge_normals_[e] += face_normals_[f];
+    for (Index e : face_edges_[f]) edge_normals_[e] += face_normals_[f], ++uses[e];
   for (Vec3& n : edge_normals_) n.normalize();
+  TriangleMesh boundary;
+  for (Index e = 0; e < uses.size(); ++e) {
+    if (uses[e] != 1) continue;
+    const auto [a, b] = numbering.edges[e];
+    const auto first = static_cast<Index>(boundary.positions.size());
+    boundary.positions.push_back(mesh_.positions[a]);
+    boundary.positions.push_back(mesh_.positions[b]);
+    boundary.triangles.push_back({first, first + 1, first + 1});
+  }
+  if (!boundary.triangles.empty()) boundary_ = std::make_unique<ClosestPointTree>(boundary);
+}
+
+std::optional<Vec3> Surface::closest_on_boundary(const Vec3& p) const {
+  if (!boundary_) return std::nullopt;
+  return boundary_->closest(p).point;
 }
 
 void descendant_centroids(const Vec3& a, const Vec3& b, const Vec3& c, int depth, std::vector<Vec3>& out) {

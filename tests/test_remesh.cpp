@@ -9,10 +9,11 @@
 #include <rugosa/remesh.hpp>
 #include <rugosa/validation.hpp>
 
+#include <gtest/gtest.h>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <gtest/gtest.h>
 
 using namespace rugosa;
 
@@ -222,4 +223,53 @@ TEST(Remesh, ACoarseCadPartKeepsItsNewVerticesNearTheSurface) {
   EXPECT_EQ(r.quality.flipped_faces, 0u);
   EXPECT_EQ(r.quality.degenerate_faces, 0u);
   EXPECT_LT(r.quality.max_percent, 4.5);
+}
+
+TEST(Remesh, ABoundaryKeepsItsShape) {
+  // A flat 8 x 8 grid with a square hole of 2 x 2 cells in its middle. Near the hole's corners the boundary
+  // rule's prediction bulges into the grid, where a ray along the normal meets the plane: the new vertices of
+  // the hole's rim would lie off it, and faces would cover part of the hole. On the input's boundary, they do
+  // not.
+  const TriangleMesh grid = test::grid(8);
+  TriangleMesh input;
+  std::vector<Index> index(grid.num_vertices(), kInvalidIndex);
+  for (std::size_t f = 0; f < grid.num_faces(); ++f) {
+    const int x = static_cast<int>(f / 2) % 8, y = static_cast<int>(f / 2) / 8;
+    if ((x == 3 || x == 4) && (y == 3 || y == 4)) continue;
+    Triangle t;
+    for (int k = 0; k < 3; ++k) {
+      const Index v = grid.triangles[f][k];
+      if (index[v] == kInvalidIndex) {
+        index[v] = input.num_vertices();
+        input.positions.push_back(grid.positions[v]);
+      }
+      t[k] = index[v];
+    }
+    input.triangles.push_back(t);
+  }
+  ASSERT_EQ(input.num_faces(), 120u);
+  ASSERT_EQ(input.num_vertices(), 80u);  // the hole's centre vertex is gone
+  const RemeshResult r = remesh(input, {.levels = 2, .base_faces = 120});
+  expect_same_topology(input, r.mesh);
+  // The rim of the hole is the square [3, 5]^2, the outer one [0, 8]^2: every boundary vertex lies on one.
+  const MeshTopology topo = build_topology(r.mesh);
+  std::size_t rim_vertices = 0;
+  for (Index e = 0; e < topo.num_edges(); ++e) {
+    if (!topo.is_boundary_edge(e)) continue;
+    for (Index v : topo.edges[e]) {
+      const Vec3& p = r.mesh.positions[v];
+      auto on_square = [&](double lo, double hi) {
+        const bool inside =
+            p.x() >= lo - 1e-12 && p.x() <= hi + 1e-12 && p.y() >= lo - 1e-12 && p.y() <= hi + 1e-12;
+        const double side = std::min(
+            {std::abs(p.x() - lo), std::abs(p.x() - hi), std::abs(p.y() - lo), std::abs(p.y() - hi)});
+        return inside && side < 1e-12;
+      };
+      rim_vertices += on_square(3, 5);
+      EXPECT_TRUE(on_square(3, 5) || on_square(0, 8)) << p.transpose();
+      EXPECT_NEAR(p.z(), 0.0, 1e-12);
+    }
+  }
+  EXPECT_EQ(rim_vertices, 2u * 8 * 4);  // 8 rim edges, each split in 4, each vertex counted on its two edges
+  EXPECT_LT(r.quality.max_percent, 1e-9);
 }

@@ -81,10 +81,10 @@ struct RemeshResult {
 /// 1-to-4 split whose new vertices are predicted by Zorin's modified Butterfly and moved onto the input along
 /// the normal. Where a face folds (faces away from the input face nearest its centroid, or has no area), its
 /// new vertices step back: closest point, relaxed point, prediction (unless the edge midpoint is nearer the
-/// input), edge midpoint. Genus, components and boundary loops are kept. With the automatic base size, a base
-/// too coarse for the input's thin parts is doubled until the Hausdorff distance meets
-/// RemeshOptions::max_hausdorff_percent (the best attempt is returned); then, while faces are flipped,
-/// RemeshOptions::unfold_rounds keep the input's own faces in the base where they are.
+/// input), edge midpoint. Genus, components and boundary loops are kept, the boundary vertices on the input's
+/// boundary. With the automatic base size, a base too coarse for the input's thin parts is doubled until the
+/// Hausdorff distance meets RemeshOptions::max_hausdorff_percent (the best attempt is returned); then, while
+/// faces are flipped, RemeshOptions::unfold_rounds keep the input's own faces in the base where they are.
 /// \throw MeshError for a non-manifold or empty mesh; InvalidArgument for bad options, and for an output that
 /// would pass RemeshOptions::max_faces.
 RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options = {});
