@@ -22,11 +22,12 @@
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/GarlandHeckbert_plane_policies.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
-#include <unordered_map>
+#include <limits>
 #include <set>
+#include <unordered_map>
 
 namespace rugosa {
 namespace {
@@ -545,23 +546,37 @@ RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& outp
 RemeshQuality detail::remesh_quality(const TriangleMesh& input, const TriangleMesh& output,
                                      std::vector<Index>* flipped_faces) {
   RemeshQuality q;
-  const auto [lo, hi] = bounding_box(input);
-  q.diagonal = (hi - lo).norm();
+  // The surfaces are their faces: a vertex no face uses is neither sampled nor in the box (CGAL's
+  // cube-ouvert.off has one a quarter of the diagonal away from the rest, which no remeshing can cover).
+  auto used_vertices = [](const TriangleMesh& m) {
+    std::vector<std::uint8_t> used(m.num_vertices(), 0);
+    for (const Triangle& t : m.triangles)
+      for (Index v : t) used[v] = 1;
+    return used;
+  };
+  const std::vector<std::uint8_t> input_used = used_vertices(input), output_used = used_vertices(output);
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (Index v = 0; v < input.num_vertices(); ++v)
+    if (input_used[v]) lo = lo.cwiseMin(input.positions[v]), hi = hi.cwiseMax(input.positions[v]);
+  q.diagonal = input.num_faces() > 0 ? (hi - lo).norm() : 0.0;
   const Surface in(input, false, true), out(output);
   double sum2 = 0;
   std::size_t count = 0;
   // Sample i < #V is vertex i; then two per face: its centroid and the midpoint of its first edge. The surface
   // normal nearest each centroid is kept in `centroid_normals` when given (the flipped-face test reuses it).
-  auto sample = [&](const TriangleMesh& from, const Surface& to, double& worst, std::vector<Vec3>* centroid_normals) {
+  auto sample = [&](const TriangleMesh& from, const std::vector<std::uint8_t>& used, const Surface& to,
+                    double& worst, std::vector<Vec3>* centroid_normals) {
     if (centroid_normals) centroid_normals->resize(from.num_faces());
     const std::size_t nv = from.num_vertices(), n = nv + 2 * std::size_t{from.num_faces()};
     std::array<double, 2> part_worst{0, 0}, part_sum2{0, 0};
+    std::array<std::size_t, 2> part_count{0, 0};
     detail::for_two_halves(n, kMinParallel, [&](std::size_t first, std::size_t last) {
       const int part = first == 0 ? 0 : 1;
       Index hint = kInvalidIndex;  // consecutive samples are mostly near each other
       for (std::size_t i = first; i < last; ++i) {
         Vec3 p;
         if (i < nv) {
+          if (!used[i]) continue;
           p = from.positions[i];
         } else {
           const Triangle& t = from.triangles[(i - nv) / 2];
@@ -574,16 +589,17 @@ RemeshQuality detail::remesh_quality(const TriangleMesh& input, const TriangleMe
         if (centroid_normals && i >= nv && (i - nv) % 2 == 0) (*centroid_normals)[(i - nv) / 2] = to.normal_at(hit);
         part_worst[part] = std::max(part_worst[part], d);
         part_sum2[part] += d * d;
+        ++part_count[part];
       }
     });
     worst = std::max({worst, part_worst[0], part_worst[1]});
     sum2 += part_sum2[0] + part_sum2[1];
-    count += n;
+    count += part_count[0] + part_count[1];
   };
   double to_out = 0, to_in = 0;
   std::vector<Vec3> nearest_input_normal;
-  sample(input, out, to_out, nullptr);
-  sample(output, in, to_in, &nearest_input_normal);
+  sample(input, input_used, out, to_out, nullptr);
+  sample(output, output_used, in, to_in, &nearest_input_normal);
   const double pc = q.diagonal > 0 ? 100.0 / q.diagonal : 0.0;
   q.input_to_output_max_percent = to_out * pc;
   q.output_to_input_max_percent = to_in * pc;

@@ -76,6 +76,21 @@ TEST(Remesh, ZeroAreaFacesGoAndATinyComponentStays) {
   EXPECT_EQ(near_tetra, 64u);
 }
 
+TEST(RemeshQuality, AVertexNoFaceUsesIsNotPartOfTheSurface) {
+  // CGAL's cube-ouvert.off has such a vertex, a quarter of the diagonal away from its faces: sampled, it made
+  // the distance 24% whatever the remeshing.
+  const TriangleMesh tetra = test::tetrahedron();
+  TriangleMesh with_stray = tetra;
+  with_stray.positions.emplace_back(100.0, 100.0, 100.0);
+  const RemeshQuality alone = remesh_quality(tetra, tetra), stray = remesh_quality(with_stray, tetra);
+  EXPECT_LT(alone.max_percent, 1e-9);
+  // The same samples and the same box (that of the faces), so the same numbers to the bit.
+  EXPECT_EQ(stray.diagonal, alone.diagonal);
+  EXPECT_EQ(stray.max_percent, alone.max_percent);
+  EXPECT_EQ(stray.rms_percent, alone.rms_percent);
+  EXPECT_GT(alone.diagonal, 0.0);
+}
+
 TEST(RemeshQuality, CountsExactlyTheReversedFaces) {
   // 64 faces on the tetrahedron's faces, 24 of them along its sharp edges, where a face's centroid is as near to
   // one input face as it may be to a neighbour of it.

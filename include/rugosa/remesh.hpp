@@ -50,9 +50,10 @@ struct RemeshOptions {
   std::function<void(const std::string&)> restarted;
 };
 
-/// How far a remeshed surface is from the input, by sampling both (vertices, face centroids and edge midpoints).
+/// How far a remeshed surface is from the input, by sampling both (vertices, face centroids and edge
+/// midpoints; a vertex that no face uses is not part of a surface and is left out).
 struct RemeshQuality {
-  double diagonal = 0;        ///< of the input's bounding box
+  double diagonal = 0;        ///< of the bounding box of the input's faces
   double max_percent = 0;     ///< two-sided Hausdorff distance, in % of the diagonal
   double rms_percent = 0;     ///< root mean square of the sampled distances, in % of the diagonal
   double input_to_output_max_percent = 0, output_to_input_max_percent = 0;
