@@ -15,9 +15,17 @@ option(RUGOSA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 set(RUGOSA_CGAL_DATA_DIR "$ENV{HOME}/.cache/rugosa/cgal-data" CACHE PATH
     "Where scripts/fetch-cgal-data.sh puts CGAL's demo meshes for the tests and benchmarks")
 option(RUGOSA_WERROR "Treat warnings in rugosa's own code as errors" ON)
+option(RUGOSA_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (Clang only; with ASan and UBSan)" OFF)
 
 if(RUGOSA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(RUGOSA_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RUGOSA_BUILD_FUZZERS needs Clang (libFuzzer): configure with CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -31,8 +39,9 @@ find_package(nlohmann_json 3.2 REQUIRED)
 add_library(rugosa_warnings INTERFACE)
 # -Wno-restrict: GCC 12 false positive on std::string (PR 105329).
 # -Wno-missing-field-initializers: designated initializers of options structs rely on member defaults.
-target_compile_options(rugosa_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-restrict
-                       -Wno-missing-field-initializers $<$<BOOL:${RUGOSA_WERROR}>:-Werror>)
+target_compile_options(rugosa_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict> -Wno-missing-field-initializers
+                       $<$<BOOL:${RUGOSA_WERROR}>:-Werror>)
 
 add_subdirectory(src)
 add_subdirectory(cli)
@@ -43,6 +52,9 @@ if(RUGOSA_BUILD_TESTS)
 endif()
 if(RUGOSA_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(RUGOSA_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # ---- install and CMake package ----

@@ -45,4 +45,4 @@ set_target_properties(rugosa PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # the baseline. Results do not change: rugosa reads neither the FP flags nor errno.
 set_source_files_properties(roughness.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno;-ffp-contract=off")
 # CGAL's Garland-Heckbert quadrics use Eigen 4x4 matrices that GCC 12 wrongly thinks uninitialised.
-set_source_files_properties(remesh.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+set_source_files_properties(remesh.cpp PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")

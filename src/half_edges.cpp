@@ -105,7 +105,9 @@ constexpr Index kSimdBucket = 16;
 
 // GCC 12's intrinsics make "undefined" registers by self-initialisation: -Wmaybe-uninitialized flags it.
 #pragma GCC diagnostic push
+#ifndef __clang__
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 // Buckets [v0, v1) with AVX-512 F and CD: as match_portable, but each bucket's twins are written at its own
 // slots (out[s] for keys[s]; kNoTwin: none), with one masked store: in order, where writing each twin at its

@@ -21,6 +21,7 @@ void sort_bucket(HalfEdgeKey* first, HalfEdgeKey* last) {
   auto less = [](const HalfEdgeKey& a, const HalfEdgeKey& b) {
     return a.hi != b.hi ? a.hi < b.hi : a.corner < b.corner;
   };
+  if (last - first < 2) return;  // also an empty bucket of an empty array (first == nullptr)
   if (last - first > 16) {
     std::sort(first, last, less);
     return;

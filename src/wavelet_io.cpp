@@ -6,13 +6,14 @@
 #include <rugosa/io.hpp>
 #include <rugosa/wavelet_io.hpp>
 
-#include <cstring>
 #include <fmt/format.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <sys/stat.h>
-#include <unistd.h>
 
 namespace rugosa {
 namespace fs = std::filesystem;
@@ -146,6 +147,18 @@ StoredDecomposition load_decomposition(const fs::path& dir) {
   }
   if (levels < 0 || levels > 16) throw InputError(meta.string(), "", fmt::format("bad level count {}", levels));
   const MeshFile base = read_mesh(dir / "base.ply");
+  // The finest level has 4^J times the base's faces, and input-order.ply 13 bytes for each: a level count the
+  // files cannot hold is refused before the hierarchy is built (16 levels over 20 faces would be 86 billion).
+  const fs::path op = dir / "input-order.ply";
+  std::error_code error;
+  const std::uintmax_t order_bytes = fs::file_size(op, error);
+  if (error) throw InputError(op.string(), "", "cannot read: " + error.message());
+  const std::uint64_t finest_faces = std::uint64_t{base.mesh.num_faces()} << (2 * levels);
+  if (order_bytes / 13 < finest_faces)
+    throw InputError(
+        op.string(), "",
+        fmt::format("{} bytes, too few for the {} faces of {} levels over the base's {} (lifting.json)",
+                    order_bytes, finest_faces, levels, base.mesh.num_faces()));
   s.hierarchy = hierarchy_from_base(base.mesh.triangles, base.mesh.num_vertices(), levels);
   s.decomposition.base = base.mesh.positions;
   s.decomposition.coefficients.resize(levels);
@@ -166,7 +179,6 @@ StoredDecomposition load_decomposition(const fs::path& dir) {
         throw InputError(p.string(), fmt::format("coefficient {}", e), "edge does not match the base mesh's hierarchy");
     }
   }
-  const fs::path op = dir / "input-order.ply";
   const std::string bytes = slurp(op);
   const Index nv = s.hierarchy.levels[levels].num_vertices;
   const std::size_t nf = s.hierarchy.levels[levels].triangles.size();

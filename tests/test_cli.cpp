@@ -330,6 +330,26 @@ TEST_F(Cli, CoarsenWritesTheBaseAndRefusesFlatMeshes) {
   EXPECT_FALSE(fs::exists(dir_ / "out" / "y.off"));
 }
 
+// A level count in lifting.json that the other files cannot hold is refused at once: before, 12 levels over
+// the patch's 32 base faces had the whole 537-million-face hierarchy built first (tens of gigabytes).
+TEST_F(Cli, SynthesizeRefusesALevelCountTheFilesCannotHold) {
+  const fs::path mesh = dir_ / "patch.off", out = dir_ / "analysis";
+  ASSERT_EQ(run("example patch --levels 2 -o \"" + mesh.string() + "\"").code, 0);
+  ASSERT_EQ(run("analyze \"" + mesh.string() + "\" -o \"" + out.string() + "\"").code, 0);
+  auto meta = nlohmann::json::parse(slurp(out / "lifting.json"));
+  ASSERT_EQ(meta["levels"], 2);
+  meta["levels"] = 12;
+  std::ofstream(out / "lifting.json") << meta.dump();
+  const fs::path back = dir_ / "back.off";
+  const CliResult r = run("synthesize \"" + out.string() + "\" -o \"" + back.string() + "\"");
+  EXPECT_EQ(r.code, 2);
+  const std::string order = (out / "input-order.ply").string();
+  EXPECT_EQ(r.err,
+            "rugosa: error: " + order + ": " + std::to_string(fs::file_size(order)) +
+                " bytes, too few for the 536870912 faces of 12 levels over the base's 32 (lifting.json)\n");
+  EXPECT_FALSE(fs::exists(back));
+}
+
 TEST_F(Cli, AnalyzeSynthesizeRoundTripAndSummary) {
   const fs::path mesh = dir_ / "patch.off";
   ASSERT_EQ(run("example patch --levels 3 --seed 2 -o \"" + mesh.string() + "\"").code, 0);

@@ -240,6 +240,54 @@ TEST(PlyReader, LittleEndianDoublesAndIntCounts) {
   EXPECT_EQ(f.mesh.triangles, (std::vector<Triangle>{{2, 1, 0}}));
 }
 
+// A binary vertex element with a list property has records of varying size; its positions were dropped (found
+// by fuzz/fuzz_read_mesh.cpp): the file read as zero vertices.
+TEST(PlyReader, BinaryVertexElementWithAListProperty) {
+  std::string s =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty list uchar float "
+      "uv\n"
+      "property float y\nproperty float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const float xyz[3][3] = {{0, 0, 0}, {1, 0, 0.5f}, {0, 2, 0}};
+  for (int i = 0; i < 3; ++i) {
+    put_le(s, xyz[i][0]);
+    s += static_cast<char>(i);  // lists of 0, 1 and 2 entries
+    for (int k = 0; k < i; ++k) put_le(s, 9.0f);
+    put_le(s, xyz[i][1]);
+    put_le(s, xyz[i][2]);
+    s += std::string{static_cast<char>(10 * i), 0, 7};
+  }
+  s += '\3';
+  for (std::int32_t v : {0, 1, 2}) put_le(s, v);
+  const MeshFile f = read_mesh_from_memory(s, "mem", {.format = MeshFormat::Ply, .attributes = true});
+  EXPECT_EQ(f.mesh.positions, (std::vector<Vec3>{{0, 0, 0}, {1, 0, 0.5}, {0, 2, 0}}));
+  EXPECT_EQ(f.mesh.triangles, (std::vector<Triangle>{{0, 1, 2}}));
+  EXPECT_EQ(f.attributes.vertex_colors, (std::vector<Rgb>{{0, 0, 7}, {10, 0, 7}, {20, 0, 7}}));
+  std::string bad = s;
+  bad.replace(bad.find("end_header\n") + 11 + 4 + 1, 4, "\0\0\xc0\x7f", 4);  // vertex 0's y: NaN
+  EXPECT_EQ(error_of(bad, MeshFormat::Ply), "mem: byte " + std::to_string(bad.find("end_header\n") + 11) +
+                                                ": vertex 0 has a non-finite coordinate");
+}
+
+// Where a PLY file gives a number that must become an integer, NaN and fractions are errors or clamped, never
+// converted as they are (undefined; found by fuzz/fuzz_read_mesh.cpp under UBSan).
+TEST(PlyReader, NotANumberWhereAnIntegerGoes) {
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nproperty float red\nproperty float green\nproperty float blue\n"
+      "property double label\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string vertices = "0 0 0 nan 300 -4 nan\n1 0 0 1 2 3 7\n0 1 0 1 2 3 -inf\n";
+  EXPECT_EQ(error_of(head + vertices + "3 0 nan 2\n", MeshFormat::Ply),
+            "mem: line 17: face 0 has vertex index nan, out of range");
+  EXPECT_EQ(error_of(head + vertices + "3 0 1.5 2\n", MeshFormat::Ply),
+            "mem: line 17: face 0 has vertex index 1.5, not an integer");
+  const MeshFile f = read_mesh_from_memory(head + vertices + "3 0 1 2\n", "mem",
+                                           {.format = MeshFormat::Ply, .attributes = true});
+  EXPECT_EQ(f.attributes.vertex_colors, (std::vector<Rgb>{{0, 255, 0}, {1, 2, 3}, {1, 2, 3}}));
+  ASSERT_EQ(f.attributes.vertex_scalars.size(), 1u);  // a double property stays a scalar, NaN and all
+  EXPECT_TRUE(std::isnan(f.attributes.vertex_scalars[0].values[0]));
+}
+
 TEST(PlyReader, AsciiAndErrors) {
   const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                            "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";

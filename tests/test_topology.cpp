@@ -194,3 +194,15 @@ TEST(Topology, WithoutVertexRingsTheRestIsTheSame) {
   EXPECT_EQ(build_topology(std::vector<Triangle>{}, 2, {}, {}, false).num_vertices(), 2u);
   EXPECT_TRUE(build_topology(std::vector<Triangle>{}, 2, {}, {}).has_vertex_rings());
 }
+
+// Vertices and no faces, numbered from scratch: Clang's UBSan (not GCC's) flagged a pointer one past null in
+// the empty key array (found by fuzz/fuzz_pipeline.cpp).
+TEST(Topology, VerticesWithoutFacesHaveNoEdges) {
+  TriangleMesh m;
+  m.positions.assign(16, Vec3::Zero());
+  const MeshTopology t = build_topology(m);
+  EXPECT_EQ(t.num_edges(), 0u);
+  EXPECT_EQ(t.num_vertices(), 16u);
+  for (Index v = 0; v < 16; ++v) EXPECT_EQ(t.valence(v), 0u);
+  EXPECT_TRUE(number_edges(m.triangles, m.num_vertices()).edges.empty());
+}

@@ -4,10 +4,11 @@
 
 #include "io/io_internal.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
-#include <fmt/format.h>
 #include <optional>
 
 namespace rugosa::io_detail {
@@ -248,6 +249,11 @@ class PlyReader {
     if (c && k < keep_.size() && keep_[k]) c->values[k].push_back(v);
   }
 
+  // v within [lo, hi], NaN as 0 (a float property can hold one; converting it to an integer is undefined).
+  static double clamped(double v, double lo, double hi) {
+    return v >= lo ? (v <= hi ? v : hi) : v < lo ? lo : 0.0;
+  }
+
   void collect_attributes() {
     auto take = [](Captured& c, std::vector<Rgb>& colors, std::vector<NamedScalars>& scalars,
                    std::vector<NamedIntegers>& integers) {
@@ -260,7 +266,7 @@ class PlyReader {
         colors.resize(c.values[rgb[0]].size());
         for (std::size_t i = 0; i < colors.size(); ++i)
           for (int ch = 0; ch < 3; ++ch)
-            colors[i][ch] = static_cast<std::uint8_t>(std::clamp(c.values[rgb[ch]][i], 0.0, 255.0));
+            colors[i][ch] = static_cast<std::uint8_t>(clamped(c.values[rgb[ch]][i], 0.0, 255.0));
       }
       for (std::size_t k = 0; k < e.props.size(); ++k) {
         if (c.values[k].empty() || (have_rgb && (static_cast<int>(k) == rgb[0] || static_cast<int>(k) == rgb[1] ||
@@ -269,7 +275,8 @@ class PlyReader {
         if (is_integer(e.props[k].type)) {
           NamedIntegers n{e.props[k].name, {}};
           n.values.reserve(c.values[k].size());
-          for (double v : c.values[k]) n.values.push_back(static_cast<std::int32_t>(std::clamp(v, -2147483648.0, 2147483647.0)));
+          for (double v : c.values[k])
+            n.values.push_back(static_cast<std::int32_t>(clamped(v, -2147483648.0, 2147483647.0)));
           integers.push_back(std::move(n));
         } else {
           scalars.push_back({e.props[k].name, std::move(c.values[k])});
@@ -303,8 +310,11 @@ class PlyReader {
   }
 
   Index checked_index(double v, const char* at, std::uint64_t face) {
-    if (v < 0 || v > 0xfffffffe)
+    if (!(v >= 0 && v <= 0xfffffffe))  // NaN too (an ASCII file can spell one)
       throw InputError(name_, location_of(at), fmt::format("face {} has vertex index {}, out of range", face, v));
+    if (v != std::floor(v))
+      throw InputError(name_, location_of(at),
+                       fmt::format("face {} has vertex index {}, not an integer", face, v));
     return static_cast<Index>(v);
   }
 
@@ -362,8 +372,10 @@ class PlyReader {
     const bool plain_faces = r.is_face && e.props.size() == 1 && e.props[0].count_type == PlyType::UInt8 &&
                              (e.props[0].type == PlyType::Int32 || e.props[0].type == PlyType::UInt32) && !swap;
     if (r.is_face) out_.mesh.triangles.reserve(out_.mesh.triangles.size() + e.count);
+    if (r.is_vertex) out_.mesh.positions.resize(e.count);  // a vertex element with a list property
     std::vector<Index> ids;
     for (std::uint64_t i = 0; i < e.count; ++i) {
+      const char* record = p;
       if (plain_faces) {
         need(1, i);
         const std::size_t n = static_cast<std::uint8_t>(*p);
@@ -384,7 +396,17 @@ class PlyReader {
         const Property& prop = e.props[k];
         if (!prop.is_list) {
           need(type_size(prop.type), i);
-          if (keep_attributes_) keep_value(r, k, load(p, prop.type, swap));
+          if (keep_attributes_ || r.is_vertex) {
+            const double v = load(p, prop.type, swap);
+            if (keep_attributes_) keep_value(r, k, v);
+            if (r.is_vertex) {
+              const int c = static_cast<int>(k) == r.x   ? 0
+                            : static_cast<int>(k) == r.y ? 1
+                            : static_cast<int>(k) == r.z ? 2
+                                                         : -1;
+              if (c >= 0) out_.mesh.positions[i][c] = v;
+            }
+          }
           p += type_size(prop.type);
           continue;
         }
@@ -404,6 +426,9 @@ class PlyReader {
         }
         p += n * type_size(prop.type);
       }
+      if (r.is_vertex && !out_.mesh.positions[i].allFinite())
+        fail_byte(static_cast<std::size_t>(record - bytes_.data()),
+                  fmt::format("vertex {} has a non-finite coordinate", i));
     }
     body_ = p;
   }
