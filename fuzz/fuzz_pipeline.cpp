@@ -25,7 +25,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <string_view>
 
 namespace {
@@ -59,13 +58,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     static const TriangleMesh patch = make_example(ExampleShape::Patch, {.levels = 2}).mesh;
     static const TriangleMesh torus = make_example(ExampleShape::Torus, {.levels = 2}).mesh;
     mesh = source == 1 ? patch : torus;
-    if (bytes.size() < 8) return 0;
-    const std::size_t values = bytes.size() / 8;
-    for (std::size_t i = 0; i < 3 * mesh.positions.size(); ++i) {
-      double v;
-      std::memcpy(&v, bytes.data() + 8 * (i % values), 8);
-      mesh.positions[i / 3][static_cast<int>(i % 3)] = std::isfinite(v) ? v : 0.0;
-    }
+    if (!fuzz::positions_from_bytes(mesh, bytes)) return 0;
   }
   if (mesh.num_faces() > 4096 || mesh.num_vertices() > 4096) return 0;
   (void)validate(mesh);

@@ -4,8 +4,8 @@
 # Usage: scripts/fuzz.sh [--seconds N] [--runs N] [--build-dir DIR] [TARGET ...]
 #   --seconds N  fuzzing time per target (default 60)
 #   --runs N     stop each target after N inputs instead (with a fixed seed: what scripts/test.sh runs)
-# Targets: read_mesh, pipeline (default: both). An input that crashes is written to DIR/crashes/ and the script
-# exits 1; the corpus each run grows is kept in DIR/corpus/<target> for the next run.
+# Targets: read_mesh, pipeline, wavelet_folder, remesh (default: all). An input that crashes is written to
+# DIR/crashes/ and the script exits 1; the corpus each run grows is kept in DIR/corpus/<target> for the next run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=build-fuzz
@@ -21,7 +21,7 @@ while [ $# -gt 0 ]; do
     *) targets+=("$1"); shift ;;
   esac
 done
-[ ${#targets[@]} -eq 0 ] && targets=(read_mesh pipeline)
+[ ${#targets[@]} -eq 0 ] && targets=(read_mesh pipeline wavelet_folder remesh)
 
 scripts/setup.sh --build-dir "$build_dir" --fuzz
 mkdir -p "$build_dir/crashes"
@@ -36,6 +36,8 @@ for t in "${targets[@]}"; do
     for f in tests/bad/*.*; do { printf '\x04'; cat "$f"; } > "$build_dir/seeds-bad/$(basename "$f")"; done
     seeds+=("$build_dir/seeds-bad")
   fi
+  timeout=20  # seconds an input may take before it counts as a hang
+  [ "$t" = remesh ] && timeout=120
   limit=(-max_total_time="$seconds")
   what="$seconds s"
   if [ -n "$runs" ]; then
@@ -44,7 +46,7 @@ for t in "${targets[@]}"; do
   fi
   echo "== fuzz_$t ($what)"
   if ! "$build_dir/fuzz/fuzz_$t" "$corpus" "${seeds[@]}" "${limit[@]}" -max_len=16384 -rss_limit_mb=2048 \
-      -timeout=20 -artifact_prefix="$build_dir/crashes/$t-" -print_final_stats=1 2> "$build_dir/fuzz_$t.log"; then
+      -timeout="$timeout" -artifact_prefix="$build_dir/crashes/$t-" -print_final_stats=1 2> "$build_dir/fuzz_$t.log"; then
     grep -E "ERROR|runtime error|fuzz_$t:|SUMMARY|Test unit written" "$build_dir/fuzz_$t.log" >&2 || tail -20 "$build_dir/fuzz_$t.log" >&2
     status=1
   else

@@ -53,7 +53,7 @@ cmake -S . -B "$build_dir" "${compiler[@]}" -DCMAKE_BUILD_TYPE=$build_type -DRUG
   -DRUGOSA_BUILD_TESTS=$tests -DRUGOSA_BUILD_BENCHMARKS=$bench -DRUGOSA_BUILD_FUZZERS=$fuzz \
   > "$build_dir.configure.log" 2>&1 || { cat "$build_dir.configure.log" >&2; exit 1; }
 if [ "$fuzz" = ON ]; then
-  cmake --build "$build_dir" -j"$(nproc)" --target fuzz_read_mesh fuzz_pipeline fuzz_wavelet_folder
+  cmake --build "$build_dir" -j"$(nproc)" --target fuzz_read_mesh fuzz_pipeline fuzz_wavelet_folder fuzz_remesh
 else
   cmake --build "$build_dir" -j"$(nproc)"
 fi

@@ -13,4 +13,5 @@ scripts/setup.sh --build-dir build-asan --sanitize
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --output-on-failure -j"$jobs")
 echo "== Fuzzers (Clang, ASan + UBSan): a fixed number of inputs each, from fuzz/seeds"
-scripts/fuzz.sh --build-dir build-fuzz --runs 50000
+scripts/fuzz.sh --build-dir build-fuzz --runs 50000 read_mesh pipeline wavelet_folder
+scripts/fuzz.sh --build-dir build-fuzz --runs 500 remesh  # a remeshing takes 0.05-10 s under the sanitizers

@@ -483,6 +483,20 @@ void unfold(const TriangleMesh& input, const Surface& surface, std::size_t base_
   }
 }
 
+// The distances, cross products and quadrics of the remeshing overflow for coordinates far beyond 2^200, and
+// underflow far below 2^-200, which left NaN points that the closest-point queries cannot place (a crash).
+void require_remeshable_size(const TriangleMesh& input) {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Triangle& t : input.triangles)
+    for (Index v : t) lo = lo.cwiseMin(input.positions[v]), hi = hi.cwiseMax(input.positions[v]);
+  const double diagonal = (hi - lo).norm(), lowest = std::ldexp(1.0, -200), highest = std::ldexp(1.0, 200);
+  if (!(diagonal >= lowest && diagonal <= highest))
+    throw MeshError(
+        fmt::format("bounding-box diagonal {:.3g}: remeshing needs it between {:.2g} and {:.2g} "
+                    "(scale the mesh)",
+                    diagonal, lowest, highest));
+}
+
 }  // namespace
 
 RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
@@ -500,6 +514,7 @@ RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
                                       options.base_faces, options.levels, options.max_faces));
   if (input.num_faces() == 0) throw MeshError("no faces to remesh");
   if (options.check_manifold) require_manifold(input, "the mesh to remesh");
+  require_remeshable_size(input);
   const Surface surface(input, true, true);
   std::vector<Index> flipped;
   if (options.base_faces > 0) {

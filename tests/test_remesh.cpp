@@ -113,6 +113,35 @@ TEST(Remesh, BadRequests) {
   EXPECT_THROW(remesh(fin), MeshError);
 }
 
+// A unit cube scaled by 1e200 crashed the remeshing (squared distances overflow, and a NaN point has no
+// closest face; found by fuzz/fuzz_remesh.cpp). Sizes where that can happen are refused; the same cube at
+// 1e50 remeshes, as a scaled copy of the unit cube's result, within rounding.
+TEST(Remesh, AMeshTooLargeOrTooSmallForDoublesIsRefused) {
+  TriangleMesh cube;
+  for (int i = 0; i < 8; ++i) cube.positions.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+  cube.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                    {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  auto scaled = [&](double s) {
+    TriangleMesh m = cube;
+    for (Vec3& p : m.positions) p *= s;
+    return m;
+  };
+  for (double s : {1e200, 1e-300}) {
+    try {
+      remesh(scaled(s), {.levels = 1});
+      ADD_FAILURE() << s << ": no error";
+    } catch (const MeshError& e) {
+      EXPECT_NE(std::string(e.what()).find("remeshing needs it between 6.2e-61 and 1.6e+60 (scale the mesh)"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  const RemeshResult unit = remesh(cube, {.levels = 1}), large = remesh(scaled(1e50), {.levels = 1});
+  ASSERT_EQ(large.mesh.triangles, unit.mesh.triangles);
+  for (Index v = 0; v < unit.mesh.num_vertices(); ++v)
+    EXPECT_LE((large.mesh.positions[v] / 1e50 - unit.mesh.positions[v]).norm(), 1e-9) << v;
+}
+
 TEST(TransferFaceLabels, OntoTheSameMeshAndOntoItsSubdivision) {
   const TriangleMesh tetra = test::tetrahedron();
   const std::vector<int> labels = {3, 1, 4, 1};
