@@ -59,7 +59,16 @@ std::optional<Vec3> Surface::along(const Vec3& p, const Vec3& n, double reach) c
   double best_t = reach;
   for (const double s : {1.0, -1.0}) {
     const K::Ray_3 ray(to_point(p), K::Vector_3(s * n.x(), s * n.y(), s * n.z()));
-    const auto hit = rays_->tree.first_intersection(ray);
+    // CGAL's ray-triangle test assumes that a triangle is not flat and that its predicates, here in plain
+    // doubles, agree with one another; where rounding has them disagree (nearly flat faces, large
+    // coordinates: a cube of side 1e20) it fails with CGAL_error. No hit then: the caller falls back to the
+    // closest point.
+    decltype(rays_->tree.first_intersection(ray)) hit;
+    try {
+      hit = rays_->tree.first_intersection(ray);
+    } catch (const CGAL::Failure_exception&) {
+      continue;
+    }
     if (!hit) continue;
     const Point* q = boost::get<Point>(&hit->first);
     if (!q) continue;

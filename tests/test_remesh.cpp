@@ -115,8 +115,8 @@ TEST(Remesh, BadRequests) {
 
 // A unit cube scaled by 1e200 crashed the remeshing (squared distances overflow, and a NaN point has no
 // closest face; found by fuzz/fuzz_remesh.cpp). Sizes where that can happen are refused; the same cube at
-// 1e50 remeshes, as a scaled copy of the unit cube's result, within rounding.
-TEST(Remesh, AMeshTooLargeOrTooSmallForDoublesIsRefused) {
+// 1e50 remeshes, as a scaled copy of the unit cube's result, within rounding, and at 1e20 too.
+TEST(Remesh, ScaleIsRefusedOnlyWhereDoublesFail) {
   TriangleMesh cube;
   for (int i = 0; i < 8; ++i) cube.positions.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
   cube.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
@@ -140,6 +140,12 @@ TEST(Remesh, AMeshTooLargeOrTooSmallForDoublesIsRefused) {
   ASSERT_EQ(large.mesh.triangles, unit.mesh.triangles);
   for (Index v = 0; v < unit.mesh.num_vertices(); ++v)
     EXPECT_LE((large.mesh.positions[v] / 1e50 - unit.mesh.positions[v]).norm(), 1e-9) << v;
+  // At 1e20 CGAL's ray-triangle test, in plain doubles, failed with "assertion violation" (an internal error
+  // for the user); such a ray now counts as no hit, and the vertex goes to the closest point.
+  const RemeshResult r = remesh(scaled(1e20), {.levels = 4});
+  expect_same_topology(cube, r.mesh);
+  EXPECT_EQ(r.quality.flipped_faces, 0u);
+  EXPECT_LT(r.quality.max_percent, 0.5);
 }
 
 TEST(TransferFaceLabels, OntoTheSameMeshAndOntoItsSubdivision) {
