@@ -37,7 +37,7 @@ for t in "${targets[@]}"; do
     seeds+=("$build_dir/seeds-bad")
   fi
   timeout=20  # seconds an input may take before it counts as a hang
-  [ "$t" = remesh ] && timeout=120
+  [ "$t" = remesh ] && timeout=600  # its coverage hooks make the closest-point searches 50-100x slower
   limit=(-max_total_time="$seconds")
   what="$seconds s"
   if [ -n "$runs" ]; then

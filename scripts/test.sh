@@ -14,4 +14,4 @@ scripts/setup.sh --build-dir build-asan --sanitize
   ctest --output-on-failure -j"$jobs")
 echo "== Fuzzers (Clang, ASan + UBSan): a fixed number of inputs each, from fuzz/seeds"
 scripts/fuzz.sh --build-dir build-fuzz --runs 50000 read_mesh pipeline wavelet_folder
-scripts/fuzz.sh --build-dir build-fuzz --runs 500 remesh  # a remeshing takes 0.05-10 s under the sanitizers
+scripts/fuzz.sh --build-dir build-fuzz --runs 200 remesh  # a remeshing takes 0.05 s to minutes under the fuzzer
