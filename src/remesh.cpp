@@ -483,8 +483,8 @@ void unfold(const TriangleMesh& input, const Surface& surface, std::size_t base_
   }
 }
 
-// The distances, cross products and quadrics of the remeshing overflow for coordinates far beyond 2^200, and
-// underflow far below 2^-200, which left NaN points that the closest-point queries cannot place (a crash).
+// The distances, cross products and quadrics of the remeshing overflow for coordinates far beyond 2^200 (a
+// cube of side 1e200 crashed: its NaN points had no closest face) and underflow far below 2^-200.
 void require_remeshable_size(const TriangleMesh& input) {
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (const Triangle& t : input.triangles)

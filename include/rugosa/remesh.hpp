@@ -86,8 +86,9 @@ struct RemeshResult {
 /// boundary. With the automatic base size, a base too coarse for the input's thin parts is doubled until the
 /// Hausdorff distance meets RemeshOptions::max_hausdorff_percent (the best attempt is returned); then, while
 /// faces are flipped, RemeshOptions::unfold_rounds keep the input's own faces in the base where they are.
-/// \throw MeshError for a non-manifold or empty mesh; InvalidArgument for bad options, and for an output that
-/// would pass RemeshOptions::max_faces.
+/// \throw MeshError for a non-manifold or empty mesh, or one whose bounding-box diagonal is outside
+/// 2^-200..2^200 (its squared distances would overflow or underflow); InvalidArgument for bad options, and
+/// for an output that would pass RemeshOptions::max_faces.
 RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options = {});
 
 /// The quality of `output` as a remeshing of `input` (see RemeshQuality).
