@@ -5,7 +5,6 @@
 #include "remesh_report.hpp"
 #include "report.hpp"
 
-#include <rugosa/compare.hpp>
 #include <rugosa/errors.hpp>
 #include <rugosa/io.hpp>
 #include <rugosa/render.hpp>
@@ -235,41 +234,6 @@ void run_segment(const SegmentSettings& s) {
 }
 
 }  // namespace
-
-void add_compare_command(CLI::App& app) {
-  struct Settings {
-    std::string a, b, mesh;
-    bool json = false;
-  };
-  auto s = std::make_shared<Settings>();
-  CLI::App* cmd = app.add_subcommand(
-      "compare", "Princeton Segmentation Benchmark measures of A.seg against a reference B.seg on a mesh");
-  cmd->add_option("a", s->a, "Segmentation to score (.seg, one label per face)")->required();
-  cmd->add_option("b", s->b, "Reference segmentation (.seg)")->required();
-  cmd->add_option("--mesh", s->mesh, "The mesh both label")->required();
-  cmd->add_flag("--json", s->json, "Print one JSON object");
-  cmd->callback([s] {
-    const MeshFile file = read_mesh(s->mesh);
-    const auto a = read_labels(s->a), b = read_labels(s->b);
-    for (const auto& [path, labels] : {std::pair{s->a, &a}, std::pair{s->b, &b}})
-      if (labels->size() != file.mesh.num_faces())
-        throw InputError(path, "", fmt::format("{} labels for the {} faces of {}", labels->size(),
-                                               file.mesh.num_faces(), s->mesh));
-    const SegmentationComparison c = compare_segmentations(file.mesh, a, b);
-    if (s->json) {
-      nlohmann::ordered_json j = {{"rand_index", c.rand_index},   {"hamming", c.hamming},
-                                  {"missing_rate", c.missing_rate}, {"false_alarm_rate", c.false_alarm_rate},
-                                  {"gce", c.gce},                   {"lce", c.lce},
-                                  {"cut_discrepancy", c.cut_discrepancy}};
-      fmt::print("{}\n", j.dump(2));
-      return;
-    }
-    fmt::print("rand index        {:.6f}  (1 - RI = {:.6f})\nhamming           {:.6f}  (Rm {:.6f}, Rf {:.6f})\n"
-               "consistency error GCE {:.6f}, LCE {:.6f}\ncut discrepancy   {:.6f}\n",
-               c.rand_index, 1 - c.rand_index, c.hamming, c.missing_rate, c.false_alarm_rate, c.gce, c.lce,
-               c.cut_discrepancy);
-  });
-}
 
 void add_segment_command(CLI::App& app) {
   auto s = std::make_shared<SegmentSettings>();

@@ -1,8 +1,9 @@
-// Segmentation comparison measures of the Princeton Segmentation Benchmark.
+// Segmentation comparison measures of the Princeton Segmentation Benchmark, with its evaluator's conventions.
 //
 // Based on: X. Chen, A. Golovinskiy & T. Funkhouser, "A benchmark for 3D mesh segmentation", ACM TOG 28(3), 2009
 // (Rand index, Hamming distance with Rm and Rf, consistency errors, cut discrepancy); D. Martin, C. Fowlkes,
-// D. Tal & J. Malik, ICCV 2001 (GCE, LCE).
+// D. Tal & J. Malik, "A database of human segmented natural images...", ICCV 2001 (GCE, LCE); W. M. Rand,
+// "Objective criteria for the evaluation of clustering methods", JASA 1971.
 
 #include <rugosa/compare.hpp>
 #include <rugosa/errors.hpp>
@@ -10,14 +11,129 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <map>
 #include <queue>
+#include <string>
+#include <tuple>
+#include <unordered_map>
 
 namespace rugosa {
 namespace {
 
-// Distance along edges from every vertex to the nearest source vertex (multi-source Dijkstra).
+// Labels renamed 0..k-1 in order of first appearance; `count` gets k.
+std::vector<std::uint32_t> dense_labels(std::span<const std::int64_t> labels, std::uint32_t& count) {
+  std::unordered_map<std::int64_t, std::uint32_t> id;
+  id.reserve(64);
+  std::vector<std::uint32_t> out(labels.size());
+  for (std::size_t f = 0; f < labels.size(); ++f)
+    out[f] = id.try_emplace(labels[f], static_cast<std::uint32_t>(id.size())).first->second;
+  count = static_cast<std::uint32_t>(id.size());
+  return out;
+}
+
+// Region sizes of both labelings and of their intersections, as face counts and as areas.
+struct Contingency {
+  std::vector<std::uint32_t> seg, ref;  // dense labels
+  std::vector<std::uint64_t> seg_count, ref_count;
+  std::vector<double> seg_area, ref_area;
+  // Cells (seg region, ref region) that hold faces, and the cell of every face.
+  std::vector<std::uint64_t> cell_count;
+  std::vector<double> cell_area;
+  std::vector<std::array<std::uint32_t, 2>> cell_regions;
+  std::vector<std::uint32_t> cell_of_face;
+};
+
+Contingency contingency(std::span<const std::int64_t> seg, std::span<const std::int64_t> ref,
+                        const std::vector<double>& area) {
+  Contingency c;
+  std::uint32_t ks = 0, kr = 0;
+  c.seg = dense_labels(seg, ks);
+  c.ref = dense_labels(ref, kr);
+  c.seg_count.assign(ks, 0), c.ref_count.assign(kr, 0);
+  c.seg_area.assign(ks, 0.0), c.ref_area.assign(kr, 0.0);
+  std::unordered_map<std::uint64_t, std::uint32_t> cell;
+  c.cell_of_face.resize(seg.size());
+  for (std::size_t f = 0; f < seg.size(); ++f) {
+    const std::uint32_t a = c.seg[f], b = c.ref[f];
+    const auto [it, added] = cell.try_emplace(std::uint64_t{a} * kr + b, static_cast<std::uint32_t>(cell.size()));
+    if (added) c.cell_regions.push_back({a, b}), c.cell_count.push_back(0), c.cell_area.push_back(0);
+    c.cell_of_face[f] = it->second;
+    ++c.cell_count[it->second], ++c.seg_count[a], ++c.ref_count[b];
+    c.cell_area[it->second] += area[f], c.seg_area[a] += area[f], c.ref_area[b] += area[f];
+  }
+  return c;
+}
+
+std::uint64_t pairs_of(std::uint64_t n) { return n * (n - 1) / 2; }
+
+// Face pairs that one labeling puts together and the other apart, over all face pairs: 1 - RI.
+double rand_error_counted(const Contingency& c, std::uint64_t n) {
+  if (n < 2) return 0;
+  // Exact in 64 bits for n < 2^32: every sum is at most n (n - 1) / 2.
+  std::uint64_t together_seg = 0, together_ref = 0, together_both = 0;
+  for (std::uint64_t x : c.seg_count) together_seg += pairs_of(x);
+  for (std::uint64_t x : c.ref_count) together_ref += pairs_of(x);
+  for (std::uint64_t x : c.cell_count) together_both += pairs_of(x);
+  const std::uint64_t disagree = together_seg + together_ref - 2 * together_both;
+  return static_cast<double>(disagree) / static_cast<double>(pairs_of(n));
+}
+
+double rand_error_weighted(const Contingency& c, const std::vector<double>& area, double total) {
+  // Ordered pairs of distinct faces weighted by area products: sum of squared region areas less each face's square.
+  double self = 0, seg = 0, ref = 0, both = 0;
+  for (double x : area) self += x * x;
+  for (double x : c.seg_area) seg += x * x;
+  for (double x : c.ref_area) ref += x * x;
+  for (double x : c.cell_area) both += x * x;
+  const double pairs = total * total - self;
+  if (!(pairs > 0)) return 0;
+  return std::clamp(((seg - self) + (ref - self) - 2 * (both - self)) / pairs, 0.0, 1.0);
+}
+
+// Sum over `regions` (the regions of one labeling) of each region's area outside the region of the other labeling
+// that overlaps it most: the directional Hamming distance.
+double directional_hamming(const Contingency& c, const std::vector<double>& region_area, int side) {
+  std::vector<double> best(region_area.size(), 0.0);
+  for (std::size_t k = 0; k < c.cell_area.size(); ++k) {
+    double& b = best[c.cell_regions[k][side]];
+    b = std::max(b, c.cell_area[k]);
+  }
+  double outside = 0;
+  for (std::size_t r = 0; r < region_area.size(); ++r) outside += region_area[r] - best[r];
+  return outside;
+}
+
+// GCE and LCE with every face weighted by w (1 or its area); the sizes are the same weights summed per region.
+template <class Size>
+std::pair<double, double> consistency_errors(const Contingency& c, const std::vector<Size>& seg_size,
+                                             const std::vector<Size>& ref_size, const std::vector<Size>& cell_size,
+                                             double total) {
+  // Every face of a cell has the same E values, so the sums over faces are sums over cells times their size.
+  double sum12 = 0, sum21 = 0, local = 0;
+  for (std::size_t k = 0; k < cell_size.size(); ++k) {
+    const double x = static_cast<double>(cell_size[k]);
+    const double s = static_cast<double>(seg_size[c.cell_regions[k][0]]);
+    const double r = static_cast<double>(ref_size[c.cell_regions[k][1]]);
+    const double e12 = s > 0 ? (s - x) / s : 0, e21 = r > 0 ? (r - x) / r : 0;
+    sum12 += x * e12, sum21 += x * e21, local += x * std::min(e12, e21);
+  }
+  if (!(total > 0)) return {0, 0};
+  return {std::min(sum12, sum21) / total, local / total};
+}
+
+// Ends of the edges whose faces do not all have the same label.
+std::vector<bool> cut_vertices(const MeshTopology& t, const std::vector<std::uint32_t>& label) {
+  std::vector<bool> cut(t.num_vertices(), false);
+  auto mark = [&](Index e) { cut[t.edges[e][0]] = cut[t.edges[e][1]] = true; };
+  for (Index e = 0; e < t.num_edges(); ++e) {
+    const auto [f0, f1] = t.edge_faces[e];
+    if (f1 != kInvalidIndex && label[f0] != label[f1]) mark(e);
+  }
+  for (const auto& [e, f] : t.extra_edge_faces)
+    if (label[f] != label[t.edge_faces[e][0]]) mark(e);
+  return cut;
+}
+
+// Shortest distance along edges from every vertex to the nearest vertex with source[v] (multi-source Dijkstra).
 std::vector<double> distance_to(const TriangleMesh& m, const MeshTopology& t, const std::vector<bool>& source) {
   std::vector<double> d(m.num_vertices(), INFINITY);
   using Item = std::pair<double, Index>;
@@ -37,111 +153,97 @@ std::vector<double> distance_to(const TriangleMesh& m, const MeshTopology& t, co
   return d;
 }
 
-// Vertices on a border between two regions, and each one's share of border length.
-std::vector<double> border_weight(const TriangleMesh& m, const MeshTopology& t, const std::vector<std::int32_t>& l) {
-  std::vector<double> w(m.num_vertices(), 0.0);
-  for (Index e = 0; e < t.num_edges(); ++e) {
-    const Index f2 = t.edge_faces[e][1];
-    if (f2 == kInvalidIndex || l[t.edge_faces[e][0]] == l[f2]) continue;
-    const double len = (m.positions[t.edges[e][0]] - m.positions[t.edges[e][1]]).norm();
-    w[t.edges[e][0]] += len / 2;
-    w[t.edges[e][1]] += len / 2;
+// The area-weighted mean distance of face centroids to the area-weighted centroid of the surface.
+double average_radius(const TriangleMesh& m, const std::vector<double>& area, double total) {
+  auto centroid_of = [&](Index f) {
+    const Triangle& tri = m.triangles[f];
+    return Vec3((m.positions[tri[0]] + m.positions[tri[1]] + m.positions[tri[2]]) / 3.0);
+  };
+  Vec3 centre = Vec3::Zero();
+  for (Index f = 0; f < m.num_faces(); ++f) centre += area[f] * centroid_of(f);
+  centre /= total;
+  double radius = 0;
+  for (Index f = 0; f < m.num_faces(); ++f) radius += area[f] * (centroid_of(f) - centre).norm();
+  return radius / total;
+}
+
+std::optional<double> cut_discrepancy(const TriangleMesh& m, const Contingency& c, const std::vector<double>& area,
+                                      double total) {
+  const MeshTopology t = build_topology(m);
+  const std::vector<bool> cut_seg = cut_vertices(t, c.seg), cut_ref = cut_vertices(t, c.ref);
+  const bool any_seg = std::find(cut_seg.begin(), cut_seg.end(), true) != cut_seg.end();
+  const bool any_ref = std::find(cut_ref.begin(), cut_ref.end(), true) != cut_ref.end();
+  if (!any_seg || !any_ref) return std::nullopt;
+  double sum = 0;
+  std::size_t count = 0;
+  for (const auto& [from, to] : {std::pair{&cut_seg, &cut_ref}, std::pair{&cut_ref, &cut_seg}}) {
+    const std::vector<double> d = distance_to(m, t, *to);
+    for (Index v = 0; v < m.num_vertices(); ++v)
+      if ((*from)[v] && std::isfinite(d[v])) sum += d[v], ++count;
   }
-  return w;
+  const double radius = average_radius(m, area, total);
+  if (count == 0 || !(radius > 0)) return std::nullopt;
+  return sum / static_cast<double>(count) / radius;
 }
 
 }  // namespace
 
-SegmentationComparison compare_segmentations(const TriangleMesh& mesh, const std::vector<std::int32_t>& a,
-                                             const std::vector<std::int32_t>& b) {
+SegmentationComparison compare_segmentations(const TriangleMesh& mesh, std::span<const std::int64_t> seg,
+                                             std::span<const std::int64_t> ref, const CompareOptions& options) {
   const Index nf = mesh.num_faces();
-  if (a.size() != nf || b.size() != nf)
-    throw InvalidArgument("compare: " + std::to_string(a.size()) + " and " + std::to_string(b.size()) +
+  if (seg.size() != nf || ref.size() != nf)
+    throw InvalidArgument("compare: " + std::to_string(seg.size()) + " and " + std::to_string(ref.size()) +
                           " labels for " + std::to_string(nf) + " faces");
   SegmentationComparison r;
   if (nf == 0) return r;
   std::vector<double> area(nf);
   double total = 0;
   for (Index f = 0; f < nf; ++f) total += (area[f] = face_area(mesh, f));
-  // Contingency table of region areas.
-  std::map<std::pair<int, int>, double> joint;
-  std::map<int, double> sa, sb;
-  for (Index f = 0; f < nf; ++f) {
-    joint[{a[f], b[f]}] += area[f];
-    sa[a[f]] += area[f];
-    sb[b[f]] += area[f];
+  if (!(total > 0) || !std::isfinite(total))
+    throw InvalidArgument("compare: the mesh's faces have no finite area to weigh regions by");
+  const Contingency c = contingency(seg, ref, area);
+
+  if (options.area_weighted) {
+    r.rand_index_error = rand_error_weighted(c, area, total);
+    std::tie(r.gce, r.lce) = consistency_errors(c, c.seg_area, c.ref_area, c.cell_area, total);
+  } else {
+    r.rand_index_error = rand_error_counted(c, nf);
+    std::tie(r.gce, r.lce) = consistency_errors(c, c.seg_count, c.ref_count, c.cell_count, nf);
   }
-  // Rand index over face pairs weighted by area products (pairs of a face with itself excluded).
-  double same_both = 0, same_a = 0, same_b = 0, self = 0;
-  for (const auto& [k, x] : joint) same_both += x * x;
-  for (const auto& [k, x] : sa) same_a += x * x;
-  for (const auto& [k, x] : sb) same_b += x * x;
-  for (double x : area) self += x * x;
-  const double pairs = total * total - self;
-  const double agree = pairs - (same_a - self) - (same_b - self) + 2 * (same_both - self);
-  r.rand_index = pairs > 0 ? agree / pairs : 1.0;
-  // Hamming distance: each region's area outside its best-overlapping region of the other labeling.
-  auto directional = [&](bool a_regions) {
-    std::map<int, double> best;
-    for (const auto& [k, x] : joint) {
-      double& v = best[a_regions ? k.first : k.second];
-      v = std::max(v, x);
-    }
-    double outside = 0;
-    for (const auto& [region, x] : a_regions ? sa : sb) outside += x - best[region];
-    return outside / total;
-  };
-  r.missing_rate = directional(true);
-  r.false_alarm_rate = directional(false);
-  r.hamming = 0.5 * (r.missing_rate + r.false_alarm_rate);
-  // Consistency errors: E(S1, S2, f) = |R1(f) \ R2(f)| / |R1(f)|, averaged with area weights.
-  double e12 = 0, e21 = 0, local = 0;
-  for (const auto& [k, x] : joint) {
-    const double x12 = (sa[k.first] - x) / sa[k.first], x21 = (sb[k.second] - x) / sb[k.second];
-    e12 += x * x12;
-    e21 += x * x21;
-    local += x * std::min(x12, x21);
-  }
-  r.gce = std::min(e12, e21) / total;
-  r.lce = local / total;
-  // Cut discrepancy.
-  const MeshTopology t = build_topology(mesh);
-  const std::vector<double> wa = border_weight(mesh, t, a), wb = border_weight(mesh, t, b);
-  Vec3 centroid = Vec3::Zero();
-  for (Index f = 0; f < nf; ++f) {
-    const Triangle& tri = mesh.triangles[f];
-    centroid += area[f] * (mesh.positions[tri[0]] + mesh.positions[tri[1]] + mesh.positions[tri[2]]) / 3.0;
-  }
-  centroid /= total;
-  double radius = 0;
-  for (Index f = 0; f < nf; ++f) {
-    const Triangle& tri = mesh.triangles[f];
-    radius += area[f] * ((mesh.positions[tri[0]] + mesh.positions[tri[1]] + mesh.positions[tri[2]]) / 3.0 - centroid).norm();
-  }
-  radius /= total;
-  auto mean_distance = [&](const std::vector<double>& from, const std::vector<double>& to) {
-    std::vector<bool> source(mesh.num_vertices());
-    bool any = false;
-    for (Index v = 0; v < mesh.num_vertices(); ++v) any |= (source[v] = to[v] > 0);
-    double sw = 0, sd = 0;
-    for (Index v = 0; v < mesh.num_vertices(); ++v) sw += from[v];
-    if (sw == 0) return 0.0;
-    if (!any) return std::numeric_limits<double>::infinity();
-    const std::vector<double> d = distance_to(mesh, t, source);
-    for (Index v = 0; v < mesh.num_vertices(); ++v)
-      if (from[v] > 0) sd += from[v] * (std::isfinite(d[v]) ? d[v] : 2 * radius);
-    return sd / sw;
-  };
-  const double dab = mean_distance(wa, wb), dba = mean_distance(wb, wa);
-  const bool none_a = std::all_of(wa.begin(), wa.end(), [](double x) { return x == 0; });
-  const bool none_b = std::all_of(wb.begin(), wb.end(), [](double x) { return x == 0; });
-  if (none_a && none_b)
-    r.cut_discrepancy = 0;
-  else if (none_a || none_b)
-    r.cut_discrepancy = 1;  // one has cuts, the other none: no distance to measure; by convention 1
-  else
-    r.cut_discrepancy = radius > 0 ? (dab + dba) / radius : 0;
+  r.rand_index = 1 - r.rand_index_error;
+  // Rm sums over the reference's regions (side 1 of a cell), Rf over the scored segmentation's (side 0).
+  r.hamming_missing_rate = directional_hamming(c, c.ref_area, 1) / total;
+  r.hamming_false_alarm_rate = directional_hamming(c, c.seg_area, 0) / total;
+  r.hamming_distance = 0.5 * (r.hamming_missing_rate + r.hamming_false_alarm_rate);
+  r.cut_discrepancy = cut_discrepancy(mesh, c, area, total);
   return r;
+}
+
+SegmentationComparison compare_segmentations(const TriangleMesh& mesh, std::span<const std::int32_t> seg,
+                                             std::span<const std::int32_t> ref, const CompareOptions& options) {
+  const std::vector<std::int64_t> s(seg.begin(), seg.end()), r(ref.begin(), ref.end());
+  return compare_segmentations(mesh, std::span<const std::int64_t>(s), std::span<const std::int64_t>(r), options);
+}
+
+ComparisonMean mean_comparison(std::span<const SegmentationComparison> comparisons) {
+  if (comparisons.empty()) throw InvalidArgument("mean_comparison: no comparison to average");
+  ComparisonMean m;
+  SegmentationComparison& s = m.mean;
+  s.rand_index = 0;
+  double cd = 0;
+  for (const SegmentationComparison& c : comparisons) {
+    s.rand_index += c.rand_index, s.rand_index_error += c.rand_index_error;
+    s.hamming_distance += c.hamming_distance, s.hamming_missing_rate += c.hamming_missing_rate;
+    s.hamming_false_alarm_rate += c.hamming_false_alarm_rate, s.gce += c.gce, s.lce += c.lce;
+    if (c.cut_discrepancy) cd += *c.cut_discrepancy, ++m.cut_discrepancy_count;
+  }
+  m.count = comparisons.size();
+  const double n = static_cast<double>(m.count);
+  for (double* x : {&s.rand_index, &s.rand_index_error, &s.hamming_distance, &s.hamming_missing_rate,
+                    &s.hamming_false_alarm_rate, &s.gce, &s.lce})
+    *x /= n;
+  if (m.cut_discrepancy_count > 0) s.cut_discrepancy = cd / static_cast<double>(m.cut_discrepancy_count);
+  return m;
 }
 
 }  // namespace rugosa

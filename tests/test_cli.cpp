@@ -2,6 +2,7 @@
 
 #include "test_helpers.hpp"
 
+#include <rugosa/compare.hpp>
 #include <rugosa/errors.hpp>
 #include <rugosa/examples.hpp>
 #include <rugosa/io.hpp>
@@ -621,17 +622,79 @@ TEST_F(Cli, CompareScoresTheSegmentationAgainstTheTruth) {
   ASSERT_EQ(run("segment \"" + mesh.string() + "\" -o \"" + (dir_ / "seg").string() + "\" --regions 2").code, 0);
   const std::string a = (dir_ / "seg" / "level3" / "labels-on-input.seg").string();
   const std::string truth = (dir_ / "sphere.truth.seg").string();
-  CliResult r = run("compare \"" + a + "\" \"" + truth + "\" --mesh \"" + mesh.string() + "\" --json");
+  const std::string on = " --mesh \"" + mesh.string() + "\"";
+  CliResult r = run("compare \"" + a + "\" \"" + truth + "\"" + on + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto j = nlohmann::ordered_json::parse(r.out);
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : j.items()) keys.push_back(k);
+  EXPECT_EQ(keys, (std::vector<std::string>{"rand_index", "rand_index_error", "hamming_distance",
+                                            "hamming_missing_rate", "hamming_false_alarm_rate", "gce", "lce",
+                                            "cut_discrepancy"}));
   EXPECT_GT(j["rand_index"].get<double>(), 0.9);
-  EXPECT_LT(j["hamming"].get<double>(), 0.05);
-  r = run("compare \"" + truth + "\" \"" + truth + "\" --mesh \"" + mesh.string() + "\" --json");
+  EXPECT_NEAR(j["rand_index_error"].get<double>(), 1 - j["rand_index"].get<double>(), 1e-15);
+  EXPECT_LT(j["hamming_distance"].get<double>(), 0.05);
+  EXPECT_TRUE(j["cut_discrepancy"].is_number());
+  // The library's numbers, weighted or not.
+  const rugosa::MeshFile m = rugosa::read_mesh(mesh);
+  const auto seg_labels = rugosa::read_labels(a), truth_labels = rugosa::read_labels(truth);
+  const rugosa::SegmentationComparison lib = rugosa::compare_segmentations(m.mesh, std::span<const std::int32_t>(seg_labels),
+                                                           std::span<const std::int32_t>(truth_labels));
+  EXPECT_EQ(j["gce"].get<double>(), lib.gce);
+  const auto w = nlohmann::json::parse(run("compare \"" + a + "\" \"" + truth + "\"" + on + " --json --area-weighted").out);
+  const rugosa::SegmentationComparison lib_w = rugosa::compare_segmentations(m.mesh, std::span<const std::int32_t>(seg_labels),
+                                                             std::span<const std::int32_t>(truth_labels),
+                                                             {.area_weighted = true});
+  EXPECT_EQ(w["rand_index"].get<double>(), lib_w.rand_index);
+  EXPECT_EQ(w["hamming_distance"].get<double>(), j["hamming_distance"].get<double>());
+
+  // A reference without cuts: no cut discrepancy, in JSON and in words.
+  const fs::path whole = dir_ / "whole.seg";
+  rugosa::write_labels(whole, std::vector<std::int32_t>(m.mesh.num_faces(), 4));
+  r = run("compare \"" + a + "\" \"" + whole.string() + "\"" + on + " --json");
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["cut_discrepancy"].is_null()) << r.out;
+  r = run("compare \"" + a + "\" \"" + whole.string() + "\"" + on);
+  EXPECT_NE(r.out.find("cut discrepancy   none (one of the segmentations has no cut between regions)"),
+            std::string::npos) << r.out;
+
+  // Several references: the means, and the cut discrepancy over those that have one.
+  const fs::path refs = dir_ / "refs";
+  fs::create_directories(refs);
+  fs::copy_file(truth, refs / "1.seg");
+  fs::copy_file(whole, refs / "2.seg");
+  fs::copy_file(a, refs / "3.seg");
+  std::ofstream(refs / "notes.txt") << "not a segmentation\n";
+  for (const std::string& set : {refs.string(), (refs / "*.seg").string()}) {
+    r = run("compare \"" + a + "\" --reference-set \"" + set + "\"" + on + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto mean = nlohmann::json::parse(r.out);
+    EXPECT_EQ(mean["references"], 3);
+    EXPECT_EQ(mean["cut_discrepancy_references"], 2);
+    ASSERT_EQ(mean["per_reference"].size(), 3u);
+    double ri = 0;
+    for (const auto& one : mean["per_reference"]) ri += one["rand_index"].get<double>();
+    EXPECT_NEAR(mean["rand_index"].get<double>(), ri / 3, 1e-15);
+    EXPECT_NEAR(mean["cut_discrepancy"].get<double>(), j["cut_discrepancy"].get<double>() / 2, 1e-15);
+  }
+  r = run("compare \"" + a + "\" --reference-set \"" + (refs / "*.none").string() + "\"" + on);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "rugosa: error: " + (refs / "*.none").string() +
+                       ": no file matches this reference set (a folder or a glob)\n");
+  EXPECT_EQ(run("compare \"" + a + "\" \"" + truth + "\" --reference-set \"" + refs.string() + "\"" + on).code, 2);
+  EXPECT_EQ(run("compare \"" + a + "\"" + on).code, 2);
+
+  // Bad label files.
+  r = run("compare \"" + truth + "\" \"" + truth + "\"" + on + " --json");
   EXPECT_EQ(nlohmann::json::parse(r.out)["rand_index"], 1.0);
   const std::string short_labels = (dir_ / "seg" / "level0" / "labels.seg").string();
-  r = run("compare \"" + short_labels + "\" \"" + truth + "\" --mesh \"" + mesh.string() + "\"");
+  r = run("compare \"" + short_labels + "\" \"" + truth + "\"" + on);
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "rugosa: error: " + short_labels + ": 20 labels for the 5120 faces of " + mesh.string() + "\n");
+  const fs::path fractional = dir_ / "fractional.seg";
+  std::ofstream(fractional) << "0\n1\n1.5\n";
+  r = run("compare \"" + fractional.string() + "\" \"" + truth + "\"" + on);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "rugosa: error: " + fractional.string() + ": line 3: expected a label (an integer), found '1.5'\n");
 }
 
 TEST_F(Cli, UsageErrorsExitTwo) {

@@ -1,6 +1,5 @@
 #include "test_helpers.hpp"
 
-#include <rugosa/compare.hpp>
 #include <rugosa/errors.hpp>
 #include <rugosa/examples.hpp>
 #include <rugosa/segment.hpp>
@@ -439,47 +438,6 @@ TEST(Segment, DamagedMeshesSegmentOrFailWithRugosasErrors) {
   }
   EXPECT_GT(segmented, 20u);
   EXPECT_GT(refused, 100u);
-}
-
-TEST(Compare, ExactValuesOnTwoTriangles) {
-  // Two triangles of equal area: a splits them, b does not.
-  const TriangleMesh m = test::square();
-  const SegmentationComparison c = compare_segmentations(m, {0, 1}, {0, 0});
-  EXPECT_DOUBLE_EQ(c.rand_index, 0.0);  // the only pair of faces disagrees
-  EXPECT_DOUBLE_EQ(c.missing_rate, 0.0);  // each region of a lies inside b's region
-  EXPECT_DOUBLE_EQ(c.false_alarm_rate, 0.5);  // b's region has half its area outside a's best match
-  EXPECT_DOUBLE_EQ(c.hamming, 0.25);
-  EXPECT_DOUBLE_EQ(c.gce, 0.0);  // a refines b: no consistency error
-  EXPECT_DOUBLE_EQ(c.lce, 0.0);
-  EXPECT_DOUBLE_EQ(c.cut_discrepancy, 1.0);  // only a has a cut
-  EXPECT_THROW(compare_segmentations(m, {0}, {0, 0}), InvalidArgument);
-}
-
-TEST(Compare, IdenticalUpToLabelsAndCrossingCuts) {
-  TriangleMesh m = test::tetrahedron();
-  for (int i = 0; i < 3; ++i) m = subdivide_midpoint(m);
-  std::vector<std::int32_t> byx(m.num_faces()), renamed(m.num_faces()), byy(m.num_faces());
-  for (Index f = 0; f < m.num_faces(); ++f) {
-    const Triangle& t = m.triangles[f];
-    const Vec3 c = (m.positions[t[0]] + m.positions[t[1]] + m.positions[t[2]]) / 3.0;
-    byx[f] = c.x() > 0;
-    renamed[f] = c.x() > 0 ? 7 : 3;
-    byy[f] = c.y() > 0;
-  }
-  const SegmentationComparison same = compare_segmentations(m, byx, renamed);
-  EXPECT_DOUBLE_EQ(same.rand_index, 1.0);
-  EXPECT_DOUBLE_EQ(same.hamming, 0.0);
-  EXPECT_DOUBLE_EQ(same.gce, 0.0);
-  EXPECT_DOUBLE_EQ(same.cut_discrepancy, 0.0);
-  const SegmentationComparison cross = compare_segmentations(m, byx, byy);
-  EXPECT_LT(cross.rand_index, 0.6);
-  EXPECT_GT(cross.gce, 0.3);
-  EXPECT_GT(cross.cut_discrepancy, 0.1);
-  const SegmentationComparison back = compare_segmentations(m, byy, byx);  // symmetric measures
-  EXPECT_NEAR(back.rand_index, cross.rand_index, 1e-12);
-  EXPECT_NEAR(back.gce, cross.gce, 1e-12);
-  EXPECT_NEAR(back.cut_discrepancy, cross.cut_discrepancy, 1e-12);
-  EXPECT_NEAR(back.missing_rate, cross.false_alarm_rate, 1e-12);
 }
 
 TEST(Segment, MergeDescriptorChoosesWhatMergingCompares) {

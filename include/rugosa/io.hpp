@@ -92,8 +92,11 @@ void write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh,
 /// Writes one integer label per line (the Princeton Segmentation Benchmark .seg format), atomically.
 void write_labels(const std::filesystem::path& path, const std::vector<std::int32_t>& labels);
 
-/// Reads a .seg file. \throw InputError naming the line of any entry that is not an integer.
+/// Reads a .seg file. \throw InputError naming the line of any entry that is not an integer or is outside 32 bits.
 std::vector<std::int32_t> read_labels(const std::filesystem::path& path);
+/// Reads a .seg file whose labels may be any 64-bit integers (the names of regions, as compare takes them).
+/// \throw InputError naming the line of any entry that is not an integer.
+std::vector<std::int64_t> read_label_values(const std::filesystem::path& path);
 
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename. \throw OutputError.
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);

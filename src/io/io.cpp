@@ -313,18 +313,35 @@ void write_labels(const std::filesystem::path& path, const std::vector<std::int3
   file.commit();
 }
 
-std::vector<std::int32_t> read_labels(const std::filesystem::path& path) {
+namespace {
+
+// Calls take(value, cursor) for every label of a .seg file.
+template <class Take>
+void for_each_label(const std::filesystem::path& path, Take take) {
   FileBytes bytes(path);
   const std::string name = path.string();
   io_detail::TextCursor cur(bytes.view(), name);
-  std::vector<std::int32_t> labels;
   cur.skip_space('#');
   while (!cur.at_end()) {
-    const std::int64_t v = cur.signed_integer("a label");
-    if (v < INT32_MIN || v > INT32_MAX) cur.fail("label out of the 32-bit range");
-    labels.push_back(static_cast<std::int32_t>(v));
+    take(cur.signed_integer("a label"), cur);
     cur.skip_space('#');
   }
+}
+
+}  // namespace
+
+std::vector<std::int32_t> read_labels(const std::filesystem::path& path) {
+  std::vector<std::int32_t> labels;
+  for_each_label(path, [&](std::int64_t v, io_detail::TextCursor& cur) {
+    if (v < INT32_MIN || v > INT32_MAX) cur.fail("label out of the 32-bit range");
+    labels.push_back(static_cast<std::int32_t>(v));
+  });
+  return labels;
+}
+
+std::vector<std::int64_t> read_label_values(const std::filesystem::path& path) {
+  std::vector<std::int64_t> labels;
+  for_each_label(path, [&](std::int64_t v, io_detail::TextCursor&) { labels.push_back(v); });
   return labels;
 }
 
