@@ -6,6 +6,8 @@
 #include <rugosa/examples.hpp>
 #include <rugosa/hierarchy.hpp>
 #include <rugosa/io.hpp>
+#include <rugosa/remesh.hpp>
+#include <rugosa/roughness.hpp>
 #include <rugosa/topology.hpp>
 #include <rugosa/validation.hpp>
 
@@ -174,6 +176,51 @@ void run_example(const ExampleSettings& s) {
              count_of(ex.mesh.num_faces(), "face"), count_of(ex.levels, "level"), truth.string());
 }
 
+struct CheckSettings {
+  std::string mesh, stage = "pipeline";
+  bool triangulate = false;
+};
+
+// Answers for a stage of the pipeline: what segment, analyze or remesh would refuse, they refuse here.
+void run_check(const CheckSettings& s) {
+  const MeshFile file = read_mesh(s.mesh, {.triangulate = s.triangulate});
+  const TriangleMesh& m = file.mesh;
+  require_manifold(m, s.mesh);
+  if (m.num_faces() == 0)
+    throw MeshError(s.mesh + ": no faces (" + count_of(m.num_vertices(), "vertex") +
+                    "): rugosa analyses surfaces, not point clouds");
+  const std::string counts = count_of(m.num_vertices(), "vertex") + ", " + count_of(m.num_faces(), "face");
+  if (s.stage == "remesh") {
+    try {
+      check_remesh_input(m);
+    } catch (const MeshError& e) {
+      throw MeshError(s.mesh + ": " + e.what());
+    }
+    fmt::print("{}: ok for remesh ({})\n", s.mesh, counts);
+    return;
+  }
+  const SubdivisionHierarchy h = recover_hierarchy(m, {.check_manifold = false});
+  if (h.depth() > 0) {
+    if (s.stage != "analyze") {
+      try {
+        roughness_length_scale(m);
+      } catch (const MeshError& e) {
+        throw MeshError(s.mesh + ": " + e.what());
+      }
+    }
+    fmt::print("{}: ok ({}, {})\n", s.mesh, counts, count_of(h.depth(), "subdivision level"));
+    return;
+  }
+  if (s.stage != "pipeline") throw no_levels_error(s.mesh, m, h);
+  try {
+    check_remesh_input(m);
+  } catch (const MeshError& e) {
+    throw MeshError(s.mesh + ": 0 subdivision levels (" + h.stop_reason + ") and it cannot be remeshed: " + e.what());
+  }
+  fmt::print("{}: ok for segment --remesh and remesh ({}; 0 subdivision levels: {})\n", s.mesh, counts,
+             h.stop_reason);
+}
+
 struct CoarsenSettings {
   std::string input, output;
   int level = 0;
@@ -216,16 +263,17 @@ void add_info_command(CLI::App& app) {
 }
 
 void add_check_command(CLI::App& app) {
-  auto s = std::make_shared<InfoSettings>();
-  CLI::App* cmd = app.add_subcommand("check", "Exit 0 if the mesh is a manifold triangle mesh, else 2 with the reason");
+  auto s = std::make_shared<CheckSettings>();
+  CLI::App* cmd = app.add_subcommand(
+      "check", "Exit 0 if rugosa can process the mesh (segment it, or remesh and segment it), else 2 with the reason");
   cmd->add_option("mesh", s->mesh, "Mesh file")->required();
+  cmd->add_option("--for", s->stage,
+                  "The command to answer for: segment and analyze need subdivision levels, remesh a manifold mesh "
+                  "with faces; default: any route through the pipeline (segment, or segment --remesh)")
+      ->check(CLI::IsMember({"pipeline", "segment", "analyze", "remesh"}))
+      ->default_val("pipeline");
   cmd->add_flag("--triangulate", s->triangulate, "Fan-split convex polygons instead of rejecting them");
-  cmd->callback([s] {
-    const MeshFile file = read_mesh(s->mesh, {.triangulate = s->triangulate});
-    require_manifold(file.mesh, s->mesh);
-    fmt::print("{}: ok ({}, {})\n", s->mesh, count_of(file.mesh.num_vertices(), "vertex"),
-               count_of(file.mesh.num_faces(), "face"));
-  });
+  cmd->callback([s] { run_check(*s); });
 }
 
 void add_convert_command(CLI::App& app) {

@@ -499,6 +499,12 @@ void require_remeshable_size(const TriangleMesh& input) {
 
 }  // namespace
 
+void check_remesh_input(const TriangleMesh& input) {
+  if (input.num_faces() == 0) throw MeshError("no faces to remesh");
+  require_manifold(input, "the mesh to remesh");
+  require_remeshable_size(input);
+}
+
 RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
   if (options.levels < 1 || options.levels > 8)
     throw InvalidArgument(fmt::format("remeshing levels must be 1 to 8, not {}", options.levels));

@@ -697,6 +697,41 @@ TEST_F(Cli, CompareScoresTheSegmentationAgainstTheTruth) {
   EXPECT_EQ(r.err, "rugosa: error: " + fractional.string() + ": line 3: expected a label (an integer), found '1.5'\n");
 }
 
+TEST_F(Cli, CheckAnswersForWhatThePipelineCanProcess) {
+  const fs::path sphere = dir_ / "sphere.ply", strip = dir_ / "strip.ply", points = dir_ / "points.off";
+  ASSERT_EQ(run("example sphere --levels 2 -o \"" + sphere.string() + "\"").code, 0);
+  // Faces as a triangle strip (as igea.ply has them): read, not dropped.
+  std::ofstream(strip) << "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\n"
+                          "property float z\nelement tristrips 1\nproperty list int int vertex_indices\nend_header\n"
+                          "0 0 0\n1 0 0\n0 1 0\n1 1 0\n2 1 0\n6 0 1 2 3 -1 4\n";
+  std::ofstream(points) << "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n";
+  CliResult r = run("check \"" + sphere.string() + "\"");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out, sphere.string() + ": ok (162 vertices, 320 faces, 2 subdivision levels)\n");
+  for (const char* stage : {"segment", "analyze", "remesh"})
+    EXPECT_EQ(run("check \"" + sphere.string() + "\" --for " + stage).code, 0) << stage;
+  r = run("check \"" + strip.string() + "\"");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, strip.string() + ": ok for segment --remesh and remesh (5 vertices, 2 faces; 0 subdivision "
+                                    "levels: 2 faces is not a multiple of 4)\n");
+  r = run("check \"" + strip.string() + "\" --for segment");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "rugosa: error: " + strip.string() + ": 0 subdivision levels: 2 faces is not a multiple of 4; "
+                   "remesh it first (rugosa remesh " + strip.string() + " -o OUT.ply)\n");
+  EXPECT_EQ(run("check \"" + strip.string() + "\" --for remesh").code, 0);
+  const fs::path converted = dir_ / "strip.off";
+  ASSERT_EQ(run("convert \"" + strip.string() + "\" -o \"" + converted.string() + "\"").code, 0);
+  EXPECT_EQ(rugosa::read_mesh(converted).mesh.num_faces(), 2u);
+  // A point cloud passes no stage.
+  for (const char* stage : {"", " --for remesh", " --for segment"}) {
+    r = run("check \"" + points.string() + "\"" + stage);
+    EXPECT_EQ(r.code, 2) << stage;
+    EXPECT_EQ(r.err, "rugosa: error: " + points.string() + ": no faces (3 vertices): rugosa analyses surfaces, not "
+                     "point clouds\n");
+  }
+  EXPECT_EQ(run("check \"" + sphere.string() + "\" --for report").code, 2);
+}
+
 TEST_F(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(run("").code, 2);
   EXPECT_EQ(run("frobnicate").code, 2);

@@ -288,6 +288,45 @@ TEST(PlyReader, NotANumberWhereAnIntegerGoes) {
   EXPECT_TRUE(std::isnan(f.attributes.vertex_scalars[0].values[0]));
 }
 
+// Faces stored as triangle strips (igea.ply and other scans) are read, in ASCII and binary; elements that may hold
+// faces in another form are refused, never dropped.
+TEST(PlyReader, TriangleStripsAreReadAndOtherFaceElementsRefused) {
+  const std::string vertices_head = "element vertex 6\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string grid = "0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 2 0\n1 2 0\n";
+  // Strip 0 1 2 3 4 5 (four triangles, every second reversed), then -1 and a strip joined by a repeated index.
+  const std::string ascii = "ply\nformat ascii 1.0\n" + vertices_head +
+                            "element tristrips 1\nproperty list int int vertex_indices\nend_header\n" + grid +
+                            "11 0 1 2 3 4 5 -1 4 4 5 3\n";
+  const MeshFile f = parse(ascii, MeshFormat::Ply);
+  EXPECT_EQ(f.mesh.triangles,
+            (std::vector<Triangle>{{0, 1, 2}, {2, 1, 3}, {2, 3, 4}, {4, 3, 5}, {5, 4, 3}}));
+  std::string binary = "ply\nformat binary_little_endian 1.0\n" + vertices_head +
+                       "element tristrips 2\nproperty list uchar int vertex_indices\nend_header\n";
+  for (float v : {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0, 0, 2, 0, 1, 2, 0}) put_le(binary, v);
+  binary += '\4';
+  for (std::int32_t v : {0, 1, 2, 3}) put_le(binary, v);
+  binary += '\4';
+  for (std::int32_t v : {2, 3, 4, 5}) put_le(binary, v);
+  EXPECT_EQ(parse(binary, MeshFormat::Ply).mesh.triangles,
+            (std::vector<Triangle>{{0, 1, 2}, {2, 1, 3}, {2, 3, 4}, {4, 3, 5}}));
+  EXPECT_EQ(error_of("ply\nformat ascii 1.0\n" + vertices_head +
+                         "element tristrips 1\nproperty list int int vertex_indices\nend_header\n" + grid +
+                         "4 0 1 2 9\n",
+                     MeshFormat::Ply),
+            "mem: line 16: face uses vertex 9 but there are 6 vertices");
+  // The face element's only integer list is its index list, whatever its name.
+  EXPECT_EQ(parse("ply\nformat ascii 1.0\n" + vertices_head +
+                      "element face 1\nproperty list uchar int corners\nend_header\n" + grid + "3 0 1 2\n",
+                  MeshFormat::Ply)
+                .mesh.num_faces(),
+            1u);
+  EXPECT_EQ(error_of("ply\nformat ascii 1.0\n" + vertices_head +
+                         "element polygon 1\nproperty list uchar int vertex_indices\nend_header\n" + grid + "3 0 1 2\n",
+                     MeshFormat::Ply),
+            "mem: line 7: element 'polygon' holds integer lists ('vertex_indices') but rugosa reads faces only from "
+            "'face' and 'tristrips' elements: rename it 'face' if it lists each face's vertices");
+}
+
 TEST(PlyReader, AsciiAndErrors) {
   const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                            "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";

@@ -91,6 +91,10 @@ struct RemeshResult {
 /// for an output that would pass RemeshOptions::max_faces.
 RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options = {});
 
+/// What remesh() requires of its input, checked alone (for `rugosa check --for remesh`): faces, a manifold mesh,
+/// a bounding-box diagonal within 2^-200..2^200. \throw MeshError naming the first problem.
+void check_remesh_input(const TriangleMesh& input);
+
 /// The quality of `output` as a remeshing of `input` (see RemeshQuality).
 RemeshQuality remesh_quality(const TriangleMesh& input, const TriangleMesh& output);
 

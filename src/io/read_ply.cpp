@@ -1,6 +1,8 @@
 // PLY reader (Turk 1994): ASCII, binary little and big endian; x, y, z of any scalar type; faces as a list
-// property `vertex_indices` (or `vertex_index`) with any count and index types. Other elements and
-// properties are skipped, or kept as attributes on request. Fast paths for fixed-size vertex records and plain triangle lists.
+// property `vertex_indices` (or `vertex_index`, or the face element's only integer list) with any count and index
+// types, or as triangle strips (a `tristrips` element, -1 restarting a strip). Other elements and properties are
+// skipped, or kept as attributes on request; an element of vertex index lists that is neither is refused when the
+// file has no faces otherwise, so faces are never dropped silently. Fast paths for fixed-size vertex records and plain triangle lists.
 
 #include "io/io_internal.hpp"
 
@@ -108,6 +110,7 @@ class PlyReader {
 
   MeshFile run() {
     parse_header();
+    check_nothing_dropped();
     for (const Element& e : elements_) {
       if (encoding_ == Encoding::Ascii)
         read_ascii(e);
@@ -198,9 +201,36 @@ class PlyReader {
 
   // Roles of an element's properties for rugosa.
   struct Roles {
-    bool is_vertex = false, is_face = false;
+    bool is_vertex = false, is_face = false, is_strip = false;
     int x = -1, y = -1, z = -1, indices = -1;
   };
+  // The property of `e` that lists vertex indices: vertex_indices, vertex_index, or the only integer list.
+  static int index_list_of(const Element& e) {
+    for (const char* name : {"vertex_indices", "vertex_index"})
+      if (const int k = e.find(name); k >= 0 && e.props[k].is_list) return k;
+    int only = -1;
+    for (std::size_t k = 0; k < e.props.size(); ++k)
+      if (e.props[k].is_list && is_integer(e.props[k].type)) {
+        if (only >= 0) return -1;
+        only = static_cast<int>(k);
+      }
+    return only;
+  }
+  // Refuses an element that may carry the faces in a form rugosa does not read, in a file without other faces.
+  void check_nothing_dropped() const {
+    for (const Element& e : elements_)
+      if ((e.name == "face" || e.name == "tristrips") && e.count > 0) return;
+    for (const Element& e : elements_) {
+      if (e.name == "vertex" || e.name == "face" || e.name == "tristrips" || e.count == 0) continue;
+      for (const Property& p : e.props)
+        if (p.is_list && is_integer(p.type))
+          throw InputError(name_, e.location,
+                           fmt::format("element '{}' holds integer lists ('{}') but rugosa reads faces only from "
+                                       "'face' and 'tristrips' elements: rename it 'face' if it lists each face's "
+                                       "vertices",
+                                       e.name, p.name));
+    }
+  }
   Roles roles_of(const Element& e) {
     Roles r;
     if (e.name == "vertex") {
@@ -216,15 +246,15 @@ class PlyReader {
       out_.precision = (tx == PlyType::Float32 && e.props[r.y].type == tx && e.props[r.z].type == tx)
                            ? Precision::Float32
                            : Precision::Float64;
-    } else if (e.name == "face") {
-      r.indices = e.find("vertex_indices");
-      if (r.indices < 0) r.indices = e.find("vertex_index");
-      if (r.indices < 0 || !e.props[r.indices].is_list)
-        throw InputError(name_, e.location, "face element without a 'vertex_indices' list");
+    } else if (e.name == "face" || e.name == "tristrips") {
+      r.indices = index_list_of(e);
+      if (r.indices < 0)
+        throw InputError(name_, e.location, fmt::format("{} element without a 'vertex_indices' list", e.name));
       if (!is_integer(e.props[r.indices].type))
-        throw InputError(name_, e.location, "face vertex indices of a floating-point type");
-      r.is_face = true;
-      if (keep_attributes_) capture(e, face_, {r.indices});
+        throw InputError(name_, e.location, fmt::format("{} vertex indices of a floating-point type", e.name));
+      r.is_face = e.name == "face";
+      r.is_strip = !r.is_face;
+      if (keep_attributes_ && r.is_face) capture(e, face_, {r.indices});
     }
     return r;
   }
@@ -309,12 +339,35 @@ class PlyReader {
       sink_.add_polygon(ids, n, location_of(at));
   }
 
-  Index checked_index(double v, const char* at, std::uint64_t face) {
+  // Triangle strips: each index after the first two makes a triangle with the two before it, every second one
+  // reversed so that all keep the strip's orientation; -1 starts a new strip; triangles with a repeated vertex
+  // (joins between strips) are left out.
+  void add_strip(const double* values, std::size_t n, const char* at, std::uint64_t strip) {
+    std::size_t run = 0;
+    Index a = 0, b = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (values[i] == -1) {
+        run = 0;
+        continue;
+      }
+      const Index c = checked_index(values[i], at, strip, "strip");
+      note_max(c, at);
+      if (run >= 2 && a != b && b != c && a != c) {
+        if (run % 2 == 0)
+          sink_.add_triangle(a, b, c);
+        else
+          sink_.add_triangle(b, a, c);
+      }
+      a = b, b = c, ++run;
+    }
+  }
+
+  Index checked_index(double v, const char* at, std::uint64_t face, const char* what = "face") {
     if (!(v >= 0 && v <= 0xfffffffe))  // NaN too (an ASCII file can spell one)
-      throw InputError(name_, location_of(at), fmt::format("face {} has vertex index {}, out of range", face, v));
+      throw InputError(name_, location_of(at), fmt::format("{} {} has vertex index {}, out of range", what, face, v));
     if (v != std::floor(v))
       throw InputError(name_, location_of(at),
-                       fmt::format("face {} has vertex index {}, not an integer", face, v));
+                       fmt::format("{} {} has vertex index {}, not an integer", what, face, v));
     return static_cast<Index>(v);
   }
 
@@ -417,7 +470,11 @@ class PlyReader {
         if (count < 0) fail_byte(static_cast<std::size_t>(list_at - bytes_.data()), "negative list length");
         const std::size_t n = static_cast<std::size_t>(count);
         need(n * type_size(prop.type), i);
-        if (r.is_face && static_cast<int>(k) == r.indices) {
+        if (r.is_strip && static_cast<int>(k) == r.indices) {
+          strip_values_.resize(n);
+          for (std::size_t c = 0; c < n; ++c) strip_values_[c] = load(p + c * type_size(prop.type), prop.type, swap);
+          add_strip(strip_values_.data(), n, list_at, i);
+        } else if (r.is_face && static_cast<int>(k) == r.indices) {
           if (n != 3 && !sink_.triangulate()) fail_byte(static_cast<std::size_t>(list_at - bytes_.data()), non_triangle_message(n));
           ids.resize(n);
           for (std::size_t c = 0; c < n; ++c)
@@ -462,14 +519,18 @@ class PlyReader {
         const std::uint64_t n = cur_.unsigned_integer("a list length");
         if (n > cur_.remaining()) cur_.fail_at(list_at, "list longer than the rest of the file");
         const bool face_list = r.is_face && static_cast<int>(k) == r.indices;
+        const bool strip_list = r.is_strip && static_cast<int>(k) == r.indices;
         if (face_list && n != 3 && !sink_.triangulate()) cur_.fail_at(list_at, non_triangle_message(n));
         ids.resize(face_list ? n : 0);
+        strip_values_.resize(strip_list ? n : 0);
         for (std::uint64_t c = 0; c < n; ++c) {
           cur_.skip_space();
           const double v = cur_.number("a list entry");
           if (face_list) ids[c] = checked_index(v, list_at, i);
+          if (strip_list) strip_values_[c] = v;
         }
         if (face_list) add_face(ids.data(), n, list_at);
+        if (strip_list) add_strip(strip_values_.data(), n, list_at, i);
       }
       if (r.is_vertex && !out_.mesh.positions[i].allFinite())
         cur_.fail(fmt::format("vertex {} has a non-finite coordinate", i));
@@ -493,6 +554,7 @@ class PlyReader {
   bool keep_attributes_ = false;
   std::vector<bool> keep_;  // of the element being read
   Captured vertex_, face_;
+  std::vector<double> strip_values_;  // of the strip being read
 };
 
 }  // namespace
