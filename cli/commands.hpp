@@ -10,12 +10,19 @@
 
 namespace rugosa::cli {
 
+/// Checks before any work that a mesh can be written to `path`: a known extension (.off .obj .ply .stl), its
+/// missing parent folders made, a file can be created there. \throw InvalidArgument, OutputError.
+void prepare_mesh_output(const std::string& path);
+
 /// "1 face", "2 faces", "2 vertices": a count and its noun.
 std::string count_of(std::size_t n, const std::string& noun);
 
 /// The error of a command that needs subdivision levels, for `mesh` (read from `path`) whose hierarchy `h`
 /// has none: why, and the command that remeshes it (unless the mesh has no faces to remesh).
 MeshError no_levels_error(const std::string& path, const TriangleMesh& mesh, const SubdivisionHierarchy& h);
+
+/// --overwrite: write into a non-empty output folder that rugosa did not write (its other files are left).
+void add_overwrite_flag(CLI::App* cmd, bool& overwrite);
 
 void add_info_command(CLI::App& app);
 void add_check_command(CLI::App& app);

@@ -6,6 +6,7 @@
 #include <rugosa/examples.hpp>
 #include <rugosa/hierarchy.hpp>
 #include <rugosa/io.hpp>
+#include <rugosa/output_folder.hpp>
 #include <rugosa/remesh.hpp>
 #include <rugosa/roughness.hpp>
 #include <rugosa/topology.hpp>
@@ -19,6 +20,18 @@
 #include <optional>
 
 namespace rugosa::cli {
+
+void add_overwrite_flag(CLI::App* cmd, bool& overwrite) {
+  cmd->add_flag("--overwrite", overwrite,
+                "Write into a non-empty folder that rugosa did not write (its other files are left alone); a folder "
+                "rugosa wrote is always replaced: the files of its last run are removed first");
+}
+
+void prepare_mesh_output(const std::string& path) {
+  if (!format_from_extension(path))
+    throw InvalidArgument(fmt::format("{}: unknown output format (use .off, .obj, .ply or .stl)", path));
+  prepare_output_file(path);
+}
 
 std::string count_of(std::size_t n, const std::string& noun) {
   if (n == 1) return "1 " + noun;
@@ -153,6 +166,7 @@ struct ConvertSettings {
 };
 
 void run_convert(const ConvertSettings& s) {
+  prepare_mesh_output(s.output);
   const MeshFile file = read_mesh(s.input, {.triangulate = s.triangulate});
   if (!s.no_validate) require_manifold(file.mesh, s.input);
   WriteOptions w;
@@ -167,6 +181,7 @@ struct ExampleSettings {
 };
 
 void run_example(const ExampleSettings& s) {
+  prepare_mesh_output(s.output);
   const Example ex = make_example(parse_example_shape(s.shape), s.options);
   std::filesystem::path truth = s.output;
   truth.replace_extension(".truth.seg");
@@ -227,6 +242,7 @@ struct CoarsenSettings {
 };
 
 void run_coarsen(const CoarsenSettings& s) {
+  prepare_mesh_output(s.output);
   const MeshFile file = read_mesh(s.input);
   require_manifold(file.mesh, s.input);
   const SubdivisionHierarchy h = recover_hierarchy(file.mesh, {.check_manifold = false});

@@ -49,6 +49,7 @@ void add_remesh_command(CLI::App& app) {
       ->check(CLI::Range(0, 16));
   cmd->add_flag("--json", s->json, "Print the quality report as one JSON object");
   cmd->callback([s] {
+    prepare_mesh_output(s->output);
     const MeshFile file = read_mesh(s->input);
     const RemeshResult r = remesh_with_progress(file.mesh, s->input,
                                                 {.levels = s->levels,

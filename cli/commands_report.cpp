@@ -3,6 +3,8 @@
 #include "commands.hpp"
 #include "report.hpp"
 
+#include <rugosa/output_folder.hpp>
+
 #include <cctype>
 #include <fmt/format.h>
 #include <memory>
@@ -31,6 +33,7 @@ void add_report_command(CLI::App& app) {
       ->transform(up_axis);
   cmd->callback([s] {
     const auto path = write_report(s->dir, {.max_input_faces = s->max_input_faces, .up = s->up});
+    record_output_file(s->dir, "report.html");
     fmt::print("{}: open it in a browser (it works offline)\n", path.string());
   });
 }

@@ -7,6 +7,7 @@
 #include <rugosa/errors.hpp>
 #include <rugosa/hierarchy.hpp>
 #include <rugosa/io.hpp>
+#include <rugosa/output_folder.hpp>
 #include <rugosa/render.hpp>
 #include <rugosa/lifting.hpp>
 #include <rugosa/roughness.hpp>
@@ -58,7 +59,7 @@ struct RoughnessSettings {
   std::vector<std::string> measures;
   std::string predict = "midpoint", update = "none";
   double stretch = 5.0, radius = 3.0;
-  bool snapshots = false;
+  bool snapshots = false, overwrite = false;
   std::vector<double> view = {35, 17};
 };
 
@@ -69,6 +70,7 @@ void run_roughness(const RoughnessSettings& s) {
   const Measure color = parse_measure(s.color);
   if (std::find(measures.begin(), measures.end(), color) == measures.end()) measures.push_back(color);
 
+  prepare_output_folder(s.dir, s.overwrite);
   const MeshFile file = read_mesh(s.mesh);
   require_manifold(file.mesh, s.mesh);
   const SubdivisionHierarchy h = recover_hierarchy(file.mesh, {.check_manifold = false});  // checked above
@@ -167,6 +169,7 @@ void add_roughness_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("roughness", "Roughness measures on every analysis level");
   cmd->add_option("mesh", s->mesh, "Semi-regular mesh")->required();
   cmd->add_option("-o,--output", s->dir, "Output folder")->required();
+  add_overwrite_flag(cmd, s->overwrite);
   cmd->add_option("--level", s->level, "Analysis level j (0 = base) or all")->default_val("all");
   cmd->add_option("--measures", s->measures,
                   "Measures (default all): norm log_norm angle_half angle_full kmin kmax curvature_deviation "

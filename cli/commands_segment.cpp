@@ -7,6 +7,7 @@
 
 #include <rugosa/errors.hpp>
 #include <rugosa/io.hpp>
+#include <rugosa/output_folder.hpp>
 #include <rugosa/render.hpp>
 #include <rugosa/segment.hpp>
 #include <rugosa/validation.hpp>
@@ -32,7 +33,7 @@ struct SegmentSettings {
   int clusters = 2, regions = 10, color_level = -1;
   std::uint64_t seed = 1;
   double threshold = -1;
-  bool auto_threshold = false, snapshots = false, report = false, remesh = false;
+  bool auto_threshold = false, snapshots = false, report = false, remesh = false, overwrite = false;
   int remesh_levels = 4;
   std::size_t base_faces = 0;
   std::size_t max_faces = RemeshOptions{}.max_faces;
@@ -59,6 +60,7 @@ void write_level_snapshots(const std::filesystem::path& ldir, const LevelSegment
 }
 
 void run_segment(const SegmentSettings& s) {
+  prepare_output_folder(s.dir, s.overwrite);
   const auto start = std::chrono::steady_clock::now();
   const MeshFile file = read_mesh(s.mesh);
   const double seconds_read = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -240,6 +242,7 @@ void add_segment_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("segment", "Roughness segmentation of every level of a semi-regular mesh");
   cmd->add_option("mesh", s->mesh, "Semi-regular mesh")->required();
   cmd->add_option("-o,--output", s->dir, "Output folder")->required();
+  add_overwrite_flag(cmd, s->overwrite);
   cmd->add_option("--clusters", s->clusters, "K of K-means")->default_val(2)->check(CLI::Range(1, 64));
   cmd->add_option("--regions", s->regions, "Target number of regions after merging")->default_val(10)->check(CLI::Range(1, 1 << 30));
   cmd->add_option("--level", s->level, "Analysis level to segment (0 = base) or all")->default_val("all");

@@ -5,6 +5,7 @@
 #include <rugosa/errors.hpp>
 #include <rugosa/hierarchy.hpp>
 #include <rugosa/io.hpp>
+#include <rugosa/output_folder.hpp>
 #include <rugosa/lifting.hpp>
 #include <rugosa/validation.hpp>
 #include <rugosa/wavelet_io.hpp>
@@ -74,10 +75,12 @@ nlohmann::ordered_json level_stats(const std::vector<Vec3>& c) {
 
 struct AnalyzeSettings {
   std::string mesh, dir;
+  bool overwrite = false;
   LiftingSettings lifting;
 };
 
 void run_analyze(const AnalyzeSettings& s) {
+  prepare_output_folder(s.dir, s.overwrite);
   const LiftingOptions options = s.lifting.options();
   const Input in = load_semi_regular(s.mesh, s.lifting.max_levels);
   const LiftingTransform t(in.hierarchy, options);
@@ -111,6 +114,7 @@ void run_analyze(const AnalyzeSettings& s) {
       {"vertices", x.size()}, {"bit_for_bit", exact}, {"max_coordinate_error", max_error}};
   save_decomposition(s.dir, in.hierarchy, in.file.mesh, d, options);
   write_file_atomic(std::filesystem::path(s.dir) / "summary.json", summary.dump(2) + "\n");
+  record_output_file(s.dir, "summary.json");
   fmt::print("{}: {}, {}; wrote {}/ (base.ply, coefficients-*.ply, summary.json)\n", s.mesh,
              count_of(in.hierarchy.depth(), "level"), count_of(d.base.size(), "base vertex"), s.dir);
   for (const auto& l : levels)
@@ -129,6 +133,7 @@ struct SynthesizeSettings {
 };
 
 void run_synthesize(const SynthesizeSettings& s) {
+  prepare_mesh_output(s.output);
   const StoredDecomposition stored = load_decomposition(s.dir);
   const TriangleMesh m = synthesize_mesh(stored);
   write_mesh(s.output, m);
@@ -144,6 +149,7 @@ struct FilterSettings {
 
 void run_filter(const FilterSettings& s) {
   if ((s.keep < 0) == (s.threshold < 0)) throw InvalidArgument("filter needs exactly one of --keep and --threshold");
+  prepare_mesh_output(s.output);
   const LiftingOptions options = s.lifting.options();
   const Input in = load_semi_regular(s.mesh, s.lifting.max_levels);
   const LiftingTransform t(in.hierarchy, options);
@@ -192,6 +198,7 @@ void add_analyze_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("analyze", "Wavelet decomposition of a semi-regular mesh into a folder");
   cmd->add_option("mesh", s->mesh, "Semi-regular mesh")->required();
   cmd->add_option("-o,--output", s->dir, "Output folder")->required();
+  add_overwrite_flag(cmd, s->overwrite);
   add_lifting_options(cmd, s->lifting);
   cmd->callback([s] { run_analyze(*s); });
 }

@@ -4,6 +4,7 @@
 #include "commands.hpp"
 
 #include <rugosa/errors.hpp>
+#include <rugosa/io.hpp>
 #include <rugosa/platform.hpp>
 
 #include <cstdio>
@@ -11,6 +12,7 @@
 
 int main(int argc, char** argv) {
   rugosa::tune_memory(argv);
+  rugosa::remove_scratch_on_interrupt();
   CLI::App app{"rugosa: multiresolution roughness analysis and segmentation of semi-regular triangle meshes"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "rugosa 0.1.0");

@@ -26,6 +26,8 @@ add_library(rugosa
   io/read_ply.cpp
   io/read_stl.cpp
   io/write_formats.cpp
+  io/output_folder.cpp
+  io/scratch_registry.cpp
   platform.cpp
   parallel.cpp
 )

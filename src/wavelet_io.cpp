@@ -57,44 +57,6 @@ std::string order_header(std::size_t nv, std::size_t nf) {
 
 }  // namespace
 
-fs::path scratch_folder_for(const fs::path& dir) {
-  // Mode 0777 through the umask, as mkdir gives (mkdtemp's 0700 would stay on the renamed folder).
-  return io_detail::make_scratch_next_to(dir, "cannot create a folder next to it",
-                                         [](const std::string& name) { return ::mkdir(name.c_str(), 0777) == 0; });
-}
-
-void move_files_into(const fs::path& from, const fs::path& to) {
-  std::error_code ec;
-  if (!fs::exists(to, ec)) {
-    fs::rename(from, to, ec);
-    if (!ec) return;
-  }
-  fs::create_directories(to, ec);
-  if (ec) throw OutputError(fmt::format("{}: cannot create: {}", to.string(), ec.message()));
-  for (const auto& entry : fs::recursive_directory_iterator(from)) {
-    const fs::path rel = fs::relative(entry.path(), from);
-    if (entry.is_directory()) {
-      fs::create_directories(to / rel, ec);
-    } else {
-      fs::rename(entry.path(), to / rel, ec);
-    }
-    if (ec) throw OutputError(fmt::format("{}: cannot write: {}", (to / rel).string(), ec.message()));
-  }
-  fs::remove_all(from, ec);
-}
-
-void write_folder(const fs::path& dir, const std::function<void(const fs::path&)>& fill) {
-  const fs::path tmp = scratch_folder_for(dir);
-  try {
-    fill(tmp);
-    move_files_into(tmp, dir);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
-  }
-}
-
 void save_decomposition(const fs::path& dir, const SubdivisionHierarchy& h, const TriangleMesh& input,
                         const WaveletDecomposition& d, const LiftingOptions& options) {
   write_folder(dir, [&](const fs::path& tmp) {

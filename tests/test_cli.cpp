@@ -8,7 +8,9 @@
 #include <rugosa/io.hpp>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdlib>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
@@ -17,6 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -256,7 +259,8 @@ TEST_F(Cli, AMeshWithoutFacesGetsNoRemeshHint) {
   EXPECT_EQ(r.out.find("remesh"), std::string::npos) << r.out;
   for (const std::string command : {"coarsen --level 0", "roughness", "analyze", "segment"}) {
     const std::string name = command.substr(0, command.find(' '));
-    r = run(command + " \"" + empty.string() + "\" -o \"" + (dir_ / "out" / name).string() + "\"");
+    const std::string out = (dir_ / "out" / name).string() + (name == "coarsen" ? ".ply" : "");
+    r = run(command + " \"" + empty.string() + "\" -o \"" + out + "\"");
     EXPECT_EQ(r.code, 2) << command;
     EXPECT_EQ(r.err, "rugosa: error: " + empty.string() + ": 0 subdivision levels: no faces\n") << command;
   }
@@ -732,6 +736,104 @@ TEST_F(Cli, CheckAnswersForWhatThePipelineCanProcess) {
   EXPECT_EQ(run("check \"" + sphere.string() + "\" --for report").code, 2);
 }
 
+// An output folder holds one run: the files of an earlier run go, the user's stay; a folder rugosa did not write
+// is refused unless --overwrite; an output that cannot be written is refused before any work.
+TEST_F(Cli, OutputFoldersHoldOneRunAndAreCheckedFirst) {
+  const fs::path four = dir_ / "four.ply", three = dir_ / "three.ply", out = dir_ / "seg";
+  ASSERT_EQ(run("example torus --levels 4 -o \"" + four.string() + "\"").code, 0);
+  ASSERT_EQ(run("example sphere --levels 3 -o \"" + three.string() + "\"").code, 0);
+  ASSERT_EQ(run("segment \"" + four.string() + "\" -o \"" + out.string() + "\" --snapshots").code, 0);
+  EXPECT_TRUE(fs::exists(out / "level3" / "snapshot.png"));
+  EXPECT_TRUE(fs::exists(out / ".rugosa-output"));
+  std::ofstream(out / "notes.txt") << "mine\n";
+  CliResult r = run("segment \"" + three.string() + "\" -o \"" + out.string() + "\"");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(out / "level3"));  // the torus had one level more
+  EXPECT_FALSE(fs::exists(out / "level0" / "snapshot.png"));
+  EXPECT_FALSE(fs::exists(out / "input-segmented.png"));
+  EXPECT_TRUE(fs::exists(out / "level2" / "labels.seg"));
+  EXPECT_EQ(slurp(out / "notes.txt"), "mine\n");
+  EXPECT_EQ(nlohmann::json::parse(slurp(out / "summary.json"))["faces"], 1280);
+  // report.html written later joins the folder's files, and goes with them.
+  ASSERT_EQ(run("report \"" + out.string() + "\"").code, 0);
+  EXPECT_NE(slurp(out / ".rugosa-output").find("report.html\n"), std::string::npos);
+  ASSERT_EQ(run("segment \"" + three.string() + "\" -o \"" + out.string() + "\"").code, 0);
+  EXPECT_FALSE(fs::exists(out / "report.html"));
+
+  // Someone else's folder.
+  const fs::path theirs = dir_ / "theirs";
+  fs::create_directories(theirs);
+  std::ofstream(theirs / "data.csv") << "1,2\n";
+  r = run("segment \"" + three.string() + "\" -o \"" + theirs.string() + "\"");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "rugosa: error: " + theirs.string() + ": the folder is not empty and rugosa did not write it: "
+                   "choose another folder, or give --overwrite to write into it (other files are left alone)\n");
+  EXPECT_FALSE(fs::exists(theirs / "summary.json"));
+  for (const std::string command : {"roughness", "analyze"})
+    EXPECT_EQ(run(command + " \"" + three.string() + "\" -o \"" + theirs.string() + "\"").code, 2) << command;
+  ASSERT_EQ(run("segment \"" + three.string() + "\" -o \"" + theirs.string() + "\" --overwrite").code, 0);
+  EXPECT_TRUE(fs::exists(theirs / "summary.json"));
+  EXPECT_EQ(slurp(theirs / "data.csv"), "1,2\n");
+  // Missing parents are made.
+  ASSERT_EQ(run("analyze \"" + three.string() + "\" -o \"" + (dir_ / "a" / "b" / "w").string() + "\"").code, 0);
+  EXPECT_NE(slurp(dir_ / "a" / "b" / "w" / ".rugosa-output").find("summary.json\n"), std::string::npos);
+
+  // A target that cannot be written fails at once, before the remeshing. /proc refuses even root.
+  const fs::path tetra = tetrahedron_file();
+  for (const std::string& target : {std::string("/proc/rugosa-test-output"), (dir_ / "file.txt" / "out").string()}) {
+    std::ofstream(dir_ / "file.txt") << "x";
+    r = run("segment \"" + tetra.string() + "\" --remesh -o \"" + target + "\"");
+    EXPECT_EQ(r.code, 2) << target;
+    EXPECT_EQ(r.err.rfind("rugosa: error: " + target + ": cannot", 0), 0u) << r.err;
+    r = run("remesh \"" + tetra.string() + "\" -o \"" + target + ".ply\"");
+    EXPECT_EQ(r.code, 2) << target;
+    EXPECT_EQ(r.err.rfind("rugosa: error: " + target + ".ply: cannot", 0), 0u) << r.err;
+  }
+  if (::geteuid() != 0) {  // permissions bind everyone but root
+    const fs::path locked = dir_ / "locked";
+    fs::create_directories(locked);
+    fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec);
+    r = run("segment \"" + three.string() + "\" -o \"" + (locked / "seg").string() + "\"");
+    EXPECT_EQ(r.code, 2);
+    fs::permissions(locked, fs::perms::owner_all);
+  }
+}
+
+// SIGINT or SIGTERM while the results are being written: the scratch folder goes, nothing is left half-written.
+TEST_F(Cli, AnInterruptedRunLeavesNoPartialOutput) {
+  const fs::path mesh = dir_ / "sphere.ply";
+  ASSERT_EQ(run("example sphere --levels 7 -o \"" + mesh.string() + "\"").code, 0);
+  for (int sig : {SIGINT, SIGTERM}) {
+    const fs::path out = dir_ / ("seg" + std::to_string(sig));
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      const int devnull = ::open("/dev/null", O_WRONLY);
+      ::dup2(devnull, 1), ::dup2(devnull, 2);
+      ::execl(RUGOSA_CLI, RUGOSA_CLI, "segment", mesh.c_str(), "-o", out.c_str(), "--snapshots", nullptr);
+      ::_exit(127);
+    }
+    // Wait until the scratch folder next to the output holds files, then interrupt.
+    bool seen = false;
+    for (int i = 0; i < 60000 && !seen; ++i) {
+      for (const auto& e : fs::directory_iterator(dir_))
+        if (e.path().filename().string().rfind("." + out.filename().string() + ".tmp-", 0) == 0 &&
+            e.is_directory() && !fs::is_empty(e.path()))
+          seen = true;
+      if (!seen) ::usleep(1000);
+    }
+    ASSERT_TRUE(seen) << "no scratch folder was seen";
+    ::kill(pid, sig);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before the signal";
+    EXPECT_EQ(WTERMSIG(status), sig);
+    for (const auto& e : fs::directory_iterator(dir_))
+      EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 TEST_F(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(run("").code, 2);
   EXPECT_EQ(run("frobnicate").code, 2);
@@ -741,8 +843,14 @@ TEST_F(Cli, UsageErrorsExitTwo) {
   const CliResult r = run("info \"" + (dir_ / "missing.off").string() + "\"");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "rugosa: error: " + (dir_ / "missing.off").string() + ": cannot open: No such file or directory\n");
-  const CliResult w = run("example sphere --levels 1 -o \"" + (dir_ / "no" / "such" / "dir.ply").string() + "\"");
+  // Missing folders are made; a file in the way is an error before any work.
+  EXPECT_EQ(run("example sphere --levels 1 -o \"" + (dir_ / "no" / "such" / "dir.ply").string() + "\"").code, 0);
+  std::ofstream(dir_ / "file.txt") << "x";
+  const CliResult w = run("example sphere --levels 1 -o \"" + (dir_ / "file.txt" / "x.ply").string() + "\"");
   EXPECT_EQ(w.code, 2);
-  EXPECT_NE(w.err.find("cannot create"), std::string::npos) << w.err;
+  EXPECT_EQ(w.err, "rugosa: error: " + (dir_ / "file.txt" / "x.ply").string() + ": cannot create the folder " +
+                       (dir_ / "file.txt").string() + ": Not a directory\n");
+  EXPECT_EQ(run("example sphere --levels 1 -o \"" + (dir_ / "x.xyz").string() + "\"").err,
+            "rugosa: error: " + (dir_ / "x.xyz").string() + ": unknown output format (use .off, .obj, .ply or .stl)\n");
   EXPECT_EQ(run("--help").code, 0);
 }

@@ -98,6 +98,10 @@ std::vector<std::int32_t> read_labels(const std::filesystem::path& path);
 /// \throw InputError naming the line of any entry that is not an integer.
 std::vector<std::int64_t> read_label_values(const std::filesystem::path& path);
 
+/// Installs handlers for SIGINT, SIGTERM and SIGHUP that remove the scratch files and folders of the outputs being
+/// written (so that an interrupted run leaves no partial output), then end the process as the signal would.
+void remove_scratch_on_interrupt();
+
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename. \throw OutputError.
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
 

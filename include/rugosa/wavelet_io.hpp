@@ -13,6 +13,7 @@
 
 #include <rugosa/hierarchy.hpp>
 #include <rugosa/lifting.hpp>
+#include <rugosa/output_folder.hpp>
 
 #include <filesystem>
 #include <functional>
@@ -42,15 +43,5 @@ TriangleMesh synthesize_mesh(const StoredDecomposition& stored);
 /// The mesh in input order from level-ordered positions of M^J.
 TriangleMesh input_order_mesh(const SubdivisionHierarchy& hierarchy, const std::vector<Triangle>& input_triangles,
                               std::span<const Vec3> level_ordered);
-
-/// Writes a folder of results without leaving a partial one: `fill` writes into a scratch folder next to `dir`,
-/// whose files are then moved into `dir`; if `fill` throws, the scratch folder is removed and the error passed on.
-void write_folder(const std::filesystem::path& dir, const std::function<void(const std::filesystem::path&)>& fill);
-
-/// Moves every file of `from` into `to` (created if missing) by rename, then removes `from`. \throw OutputError.
-void move_files_into(const std::filesystem::path& from, const std::filesystem::path& to);
-
-/// A fresh scratch folder next to `dir` (same file system, so renames are atomic). \throw OutputError.
-std::filesystem::path scratch_folder_for(const std::filesystem::path& dir);
 
 }  // namespace rugosa

@@ -1,6 +1,7 @@
 // Format dispatch, file mapping, atomic writes and label files.
 
 #include "io/io_internal.hpp"
+#include "io/scratch_registry.hpp"
 
 #include <rugosa/errors.hpp>
 #include <rugosa/io.hpp>
@@ -209,7 +210,10 @@ std::string io_detail::make_scratch_next_to(const std::filesystem::path& path, c
   for (int attempt = 0;; ++attempt) {
     const std::string name =
         (dir / fmt::format(".{}.tmp-{}-{}", path.filename().string(), ::getpid(), counter.fetch_add(1))).string();
-    if (create(name)) return name;
+    if (create(name)) {
+      io_detail::remember_scratch(name);
+      return name;
+    }
     if (errno != EEXIST || attempt == 100)
       throw OutputError(fmt::format("{}: {}: {}", path.string(), what, std::strerror(errno)));
   }
@@ -234,6 +238,7 @@ class AtomicFile {
   ~AtomicFile() {
     if (fd_ >= 0) ::close(fd_);
     if (!committed_) ::unlink(tmp_.c_str());
+    io_detail::forget_scratch(tmp_);
   }
   void write(std::string_view bytes) {
     std::size_t done = 0;
