@@ -167,6 +167,13 @@ struct ConvertSettings {
 
 void run_convert(const ConvertSettings& s) {
   prepare_mesh_output(s.output);
+  const MeshFormat out = *format_from_extension(s.output);
+  if (s.ascii && out != MeshFormat::Ply && out != MeshFormat::Stl)
+    throw InvalidArgument(s.output + ": --ascii chooses between ASCII and binary PLY or STL; OFF and OBJ are always text");
+  if (s.single && out != MeshFormat::Ply)
+    throw InvalidArgument(s.output + ": --float writes PLY coordinates as float32; " +
+                          (out == MeshFormat::Stl ? "STL always has float32 coordinates"
+                                                  : "OFF and OBJ are text, written with the shortest exact digits"));
   const MeshFile file = read_mesh(s.input, {.triangulate = s.triangulate});
   if (!s.no_validate) require_manifold(file.mesh, s.input);
   WriteOptions w;
@@ -298,7 +305,7 @@ void add_convert_command(CLI::App& app) {
   cmd->add_option("input", s->input, "Input mesh")->required();
   cmd->add_option("-o,--output", s->output, "Output mesh")->required();
   cmd->add_flag("--ascii", s->ascii, "ASCII PLY or STL instead of binary");
-  cmd->add_flag("--float", s->single, "Binary PLY coordinates as float32 (default: the input's precision)");
+  cmd->add_flag("--float", s->single, "PLY coordinates as float32 (default: the input's precision)");
   cmd->add_flag("--triangulate", s->triangulate, "Fan-split convex polygons instead of rejecting them");
   cmd->add_flag("--no-validate", s->no_validate, "Convert even a non-manifold mesh");
   cmd->add_option("--shuffle", s->shuffle_seed,
@@ -316,6 +323,10 @@ void add_example_command(CLI::App& app) {
   cmd->add_option("--seed", s->options.seed, "Noise seed")->default_val(1);
   cmd->add_option("--roughness", s->options.roughness, "Noise amplitude in level edge lengths")
       ->default_val(0.5)
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--tangential", s->options.tangential,
+                  "Tangential part of the noise, relative to its normal part")
+      ->default_val(ExampleOptions{}.tangential)
       ->check(CLI::NonNegativeNumber);
   cmd->callback([s] { run_example(*s); });
 }

@@ -60,6 +60,8 @@ void write_level_snapshots(const std::filesystem::path& ldir, const LevelSegment
 }
 
 void run_segment(const SegmentSettings& s) {
+  if (s.threshold >= 0 && s.auto_threshold)
+    throw InvalidArgument("--threshold and --auto-threshold: give one threshold, not both");
   prepare_output_folder(s.dir, s.overwrite);
   const auto start = std::chrono::steady_clock::now();
   const MeshFile file = read_mesh(s.mesh);
@@ -111,6 +113,9 @@ void run_segment(const SegmentSettings& s) {
   int color_level = s.color_level >= 0 ? s.color_level : std::max(0, J - 2);
   bool have_color_level = false;
   for (const auto& L : seg.levels) have_color_level |= L.level == color_level;
+  if (!have_color_level && s.color_level >= 0)
+    throw InvalidArgument(fmt::format("--color-level {}: {} has analysis levels 0 to {}{}", s.color_level, s.mesh,
+                                      J - 1, o.levels.empty() ? "" : fmt::format(", and --level {} segments only that one", s.level)));
   if (!have_color_level) color_level = seg.levels.back().level;
 
   write_folder(s.dir, [&](const std::filesystem::path& tmp) {
@@ -126,7 +131,8 @@ void run_segment(const SegmentSettings& s) {
     summary["subdivision_levels"] = J;
     summary["parameters"] = {{"predict", s.predict}, {"update", s.update}, {"features", s.features},
                              {"weights", s.weights}, {"clusters", s.clusters}, {"regions", s.regions},
-                             {"threshold", s.threshold}, {"auto_threshold", s.auto_threshold},
+                             {"threshold", s.threshold >= 0 ? nlohmann::ordered_json(s.threshold) : nlohmann::ordered_json()},
+                             {"auto_threshold", s.auto_threshold},
                              {"merge_descriptor", s.merge_descriptor}, {"seed", s.seed},
                              {"color_level", color_level}};
     summary["seconds"] = {{"read", seconds_read}, {"hierarchy", seg.seconds_hierarchy}, {"analysis", seg.seconds_analysis}};
@@ -204,7 +210,12 @@ void run_segment(const SegmentSettings& s) {
                         {"clusters", L.clustering.count},
                         {"grown_regions", L.grown.count},
                         {"regions", R},
-                        {"threshold_used", L.merged.threshold_used},
+                        {"threshold_used", L.merged.threshold_used >= 0 ? nlohmann::ordered_json(L.merged.threshold_used)
+                                                                         : nlohmann::ordered_json()},
+                        // What ended the merging: the region count, the threshold, or no two regions left to join.
+                        {"merging_stopped_by", R <= std::max(s.regions, 1)       ? "regions"
+                                               : L.merged.threshold_used >= 0 ? "threshold"
+                                                                              : "adjacency"},
                         {"seconds", {{"features", L.seconds_features}, {"kmeans", L.seconds_kmeans},
                                      {"growing", L.seconds_growing}, {"merging", L.seconds_merging}}},
                         {"region_list", regions}});
@@ -255,14 +266,22 @@ void add_segment_command(CLI::App& app) {
       ->default_val("midpoint");
   cmd->add_option("--update", s->update, "Update of the analysis")->check(CLI::IsMember({"none", "mean", "lsq"}))->default_val("none");
   cmd->add_option("--seed", s->seed, "Seed of k-means++ and of the colours")->default_val(1);
-  cmd->add_option("--threshold", s->threshold, "Stop merging when the smallest D_ij exceeds this")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threshold", s->threshold,
+                  "Stop merging when the smallest D_ij exceeds this; merging stops at the threshold or at --regions, "
+                  "whichever comes first")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--merge-descriptor", s->merge_descriptor,
                   "What region merging compares: roughness (the K-means features), curvature (kmin, kmax, as "
                   "Lavoue 2005) or both")
       ->check(CLI::IsMember({"roughness", "curvature", "both"}))
       ->default_val("roughness");
-  cmd->add_flag("--auto-threshold", s->auto_threshold, "Threshold from the D_ij distribution (median + 2 MAD)");
-  cmd->add_option("--color-level", s->color_level, "Level whose segmentation colours input-segmented.ply (default J-2)");
+  cmd->add_flag("--auto-threshold", s->auto_threshold,
+                "Threshold from the D_ij distribution (median + 2 MAD), instead of --threshold; merging stops at it "
+                "or at --regions, whichever comes first");
+  cmd->add_option("--color-level", s->color_level,
+                  "Level whose segmentation colours input-segmented.ply (default J-2, or the finest level segmented "
+                  "when --level leaves J-2 out)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--snapshots", s->snapshots,
                 "Also write PNG pictures: level<j>/snapshot.png (regions), snapshot-classes.png, "
                 "snapshot-<measure>.png, and input-segmented.png");

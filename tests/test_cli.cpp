@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <set>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <sys/wait.h>
@@ -832,6 +833,127 @@ TEST_F(Cli, AnInterruptedRunLeavesNoPartialOutput) {
       EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
     EXPECT_FALSE(fs::exists(out));
   }
+}
+
+// Every command line of the README's tool section runs, bare (optional parts left out) and with every optional part
+// (the first alternative of each, placeholders filled in), each in a fresh copy of a folder that holds the files
+// the lines name.
+namespace readme {
+
+// The command lines of the first code block that starts with "rugosa ", continuation lines joined, comments cut.
+std::vector<std::string> command_lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  bool inside = false, tool_block = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("```", 0) == 0) {
+      if (inside && tool_block) break;
+      inside = !inside;
+      continue;
+    }
+    if (!inside) continue;
+    if (line.rfind("rugosa ", 0) == 0) {
+      tool_block = true;
+      lines.push_back(line);
+    } else if (tool_block && !line.empty() && line[0] == ' ' && !lines.empty()) {
+      lines.back() += line;
+    }
+  }
+  for (std::string& l : lines) {
+    if (const auto hash = l.find("  #"); hash != std::string::npos) l.erase(hash);
+    while (!l.empty() && l.back() == ' ') l.pop_back();
+  }
+  return lines;
+}
+
+// The text of the bracket opening at `open`, and the position after its closing bracket.
+std::pair<std::string, std::size_t> group_at(const std::string& s, std::size_t open) {
+  int depth = 0;
+  for (std::size_t i = open; i < s.size(); ++i) {
+    depth += s[i] == '[' ? 1 : s[i] == ']' ? -1 : 0;
+    if (depth == 0) return {s.substr(open + 1, i - open - 1), i + 1};
+  }
+  return {s.substr(open + 1), s.size()};
+}
+
+// Placeholders by the option they follow, or alone.
+std::string fill(std::string word, const std::string& option) {
+  static const std::map<std::string, std::string> by_option = {
+      {"--max-input-faces", "1000"}, {"--base-faces", "4"}, {"--levels", "2"}, {"--shuffle", "3"},
+      {"--threshold", "0.5"}};
+  static const std::map<std::string, std::string> alone = {{"j|all", "all"}, {"norm,log_norm,...", "norm,log_norm"}};
+  if (const auto it = alone.find(word); it != alone.end()) return it->second;
+  if (word == "N" || word == "T" || word == "SEED") return by_option.at(option);
+  if (const auto bar = word.find('|'); bar != std::string::npos && word[0] != '\'') return word.substr(0, bar);
+  return word;
+}
+
+// Drops every optional part (bare) or keeps each one's first alternative (full), filling placeholders.
+std::string expand(const std::string& s, bool full) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size();) {
+    if (s[i] == '[') {
+      auto [inner, next] = group_at(s, i);
+      if (full) {
+        int depth = 0;
+        for (std::size_t k = 0; k < inner.size(); ++k) {
+          depth += inner[k] == '[' ? 1 : inner[k] == ']' ? -1 : 0;
+          if (depth == 0 && inner.compare(k, 3, " | ") == 0) {
+            inner.erase(k);
+            break;
+          }
+        }
+        out += " " + expand(inner, true) + " ";
+      }
+      i = next;
+    } else {
+      out += s[i++];
+    }
+  }
+  // Fill placeholders word by word.
+  std::istringstream words(out);
+  std::string result, word, previous;
+  while (words >> word) {
+    result += (result.empty() ? "" : " ") + fill(word, previous);
+    previous = word;
+  }
+  return result;
+}
+
+}  // namespace readme
+
+TEST_F(Cli, EveryReadmeCommandLineRuns) {
+  const std::vector<std::string> lines = readme::command_lines(slurp(fs::path(RUGOSA_TEST_DIR) / ".." / "README.md"));
+  ASSERT_GE(lines.size(), 15u);
+  // The files the lines name.
+  const fs::path fixture = dir_ / "fixture";
+  fs::create_directories(fixture / "humans");
+  const auto in_fixture = [&](const std::string& args) {
+    return std::system(("cd \"" + fixture.string() + "\" && \"" + RUGOSA_CLI + "\" " + args + " > /dev/null 2>&1").c_str());
+  };
+  ASSERT_EQ(in_fixture("example sphere --levels 4 -o venus.off"), 0);
+  fs::copy_file(fixture / "venus.truth.seg", fixture / "reference.seg");
+  fs::copy_file(fixture / "venus.truth.seg", fixture / "humans" / "1.seg");
+  fs::copy_file(fixture / "venus.truth.seg", fixture / "humans" / "2.seg");
+  fs::copy_file(tetrahedron_file(), fixture / "armadillo.off");
+  fs::copy_file(fixture / "venus.off", fixture / "mesh.off");  // semi-regular: `check --for segment` passes
+  ASSERT_EQ(in_fixture("example sphere --levels 3 -o sphere.ply"), 0);
+  ASSERT_EQ(in_fixture("segment venus.off -o out"), 0);
+  ASSERT_EQ(in_fixture("analyze venus.off -o venus-wavelets"), 0);
+  int runs = 0;
+  for (const std::string& line : lines)
+    for (bool full : {false, true}) {
+      const std::string args = readme::expand(line, full).substr(std::string("rugosa ").size());
+      const fs::path work = dir_ / ("work" + std::to_string(runs++));
+      fs::copy(fixture, work, fs::copy_options::recursive);
+      const std::string cmd = "cd \"" + work.string() + "\" && \"" + RUGOSA_CLI + "\" " + args + " > \"" +
+                              (dir_ / "stdout").string() + "\" 2> \"" + (dir_ / "stderr").string() + "\"";
+      const int status = std::system(cmd.c_str());
+      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+          << "rugosa " << args << "\n" << slurp(dir_ / "stderr");
+      fs::remove_all(work);
+    }
+  EXPECT_EQ(runs, static_cast<int>(2 * lines.size()));
 }
 
 TEST_F(Cli, UsageErrorsExitTwo) {

@@ -32,7 +32,7 @@ export function colorScale(t) {
 }
 const css = (rgb01) => `rgb(${rgb01.map((x) => Math.round(255 * x)).join(',')})`;
 const gradient = () => `linear-gradient(to right, ${[0, 0.25, 0.5, 0.75, 1].map((t) => css(colorScale(t))).join(', ')})`;
-const fmt = (x, digits = 3) => (typeof x === 'number' ? (Math.abs(x) >= 1e4 || (x !== 0 && Math.abs(x) < 1e-3) ? x.toExponential(2) : +x.toPrecision(digits)) : String(x));
+const fmt = (x, digits = 3) => (x === null || x === undefined ? 'none' : typeof x === 'number' ? (Math.abs(x) >= 1e4 || (x !== 0 && Math.abs(x) < 1e-3) ? x.toExponential(2) : +x.toPrecision(digits)) : String(x));
 const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
 
 // One mesh of the report, decoded on first use.
@@ -318,7 +318,7 @@ class Report {
 
   fillTables() {
     const s = this.summary;
-    const params = Object.entries(s.parameters || {}).map(([k, v]) => `<tr><th>${esc(k)}</th><td>${esc(Array.isArray(v) ? v.join(', ') : v)}</td></tr>`);
+    const params = Object.entries(s.parameters || {}).map(([k, v]) => `<tr><th>${esc(k)}</th><td>${esc(Array.isArray(v) ? v.join(', ') : v === null ? 'none' : v)}</td></tr>`);
     params.unshift(`<tr><th>input</th><td>${esc(s.input)}</td></tr>`, `<tr><th>input faces</th><td>${s.faces.toLocaleString()}</td></tr>`);
     const secs = s.seconds || {};
     params.push(`<tr><th>seconds</th><td>${Object.entries(secs).map(([k, v]) => `${esc(k)} ${fmt(v)}`).join(' · ')}</td></tr>`);
