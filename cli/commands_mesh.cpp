@@ -76,7 +76,7 @@ struct InfoSettings {
 void run_info(const InfoSettings& s) {
   const MeshFile file = read_mesh(s.mesh, {.triangulate = s.triangulate});
   const TriangleMesh& mesh = file.mesh;
-  const ValidationReport r = validate(mesh);
+  const ValidationReport r = validate(mesh, first_index_of(file.format));
   const BoundingBox box = bounding_box(mesh);
   const double mel = r.out_of_range_indices == 0 ? mean_edge_length(mesh) : 0.0;
   nlohmann::ordered_json j;
@@ -175,7 +175,7 @@ void run_convert(const ConvertSettings& s) {
                           (out == MeshFormat::Stl ? "STL always has float32 coordinates"
                                                   : "OFF and OBJ are text, written with the shortest exact digits"));
   const MeshFile file = read_mesh(s.input, {.triangulate = s.triangulate});
-  if (!s.no_validate) require_manifold(file.mesh, s.input);
+  if (!s.no_validate) require_manifold(file.mesh, s.input, first_index_of(file.format));
   WriteOptions w;
   w.binary = !s.ascii;
   w.precision = s.single ? Precision::Float32 : file.precision;
@@ -207,7 +207,7 @@ struct CheckSettings {
 void run_check(const CheckSettings& s) {
   const MeshFile file = read_mesh(s.mesh, {.triangulate = s.triangulate});
   const TriangleMesh& m = file.mesh;
-  require_manifold(m, s.mesh);
+  require_manifold(m, s.mesh, first_index_of(file.format));
   if (m.num_faces() == 0)
     throw MeshError(s.mesh + ": no faces (" + count_of(m.num_vertices(), "vertex") +
                     "): rugosa analyses surfaces, not point clouds");
@@ -251,7 +251,7 @@ struct CoarsenSettings {
 void run_coarsen(const CoarsenSettings& s) {
   prepare_mesh_output(s.output);
   const MeshFile file = read_mesh(s.input);
-  require_manifold(file.mesh, s.input);
+  require_manifold(file.mesh, s.input, first_index_of(file.format));
   const SubdivisionHierarchy h = recover_hierarchy(file.mesh, {.check_manifold = false});
   if (h.depth() == 0) throw no_levels_error(s.input, file.mesh, h);
   if (s.level > h.depth())

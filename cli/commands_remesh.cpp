@@ -51,7 +51,7 @@ void add_remesh_command(CLI::App& app) {
   cmd->callback([s] {
     prepare_mesh_output(s->output);
     const MeshFile file = read_mesh(s->input);
-    const RemeshResult r = remesh_with_progress(file.mesh, s->input,
+    const RemeshResult r = remesh_with_progress(file, s->input,
                                                 {.levels = s->levels,
                                                  .base_faces = s->base_faces,
                                                  .max_hausdorff_percent = s->max_hausdorff,

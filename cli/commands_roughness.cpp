@@ -72,7 +72,7 @@ void run_roughness(const RoughnessSettings& s) {
 
   prepare_output_folder(s.dir, s.overwrite);
   const MeshFile file = read_mesh(s.mesh);
-  require_manifold(file.mesh, s.mesh);
+  require_manifold(file.mesh, s.mesh, first_index_of(file.format));
   const SubdivisionHierarchy h = recover_hierarchy(file.mesh, {.check_manifold = false});  // checked above
   if (h.depth() == 0) throw no_levels_error(s.mesh, file.mesh, h);
   double length_scale = 0;

@@ -73,7 +73,7 @@ void run_segment(const SegmentSettings& s) {
   if (s.remesh) {
     const auto t0 = std::chrono::steady_clock::now();
     remeshed = remesh_with_progress(
-        file.mesh, s.mesh, {.levels = s.remesh_levels, .base_faces = s.base_faces, .max_faces = s.max_faces});
+        file, s.mesh, {.levels = s.remesh_levels, .base_faces = s.base_faces, .max_faces = s.max_faces});
     seconds_remesh = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   const TriangleMesh& mesh = remeshed ? remeshed->mesh : file.mesh;
@@ -105,6 +105,10 @@ void run_segment(const SegmentSettings& s) {
     if (mesh.num_faces() == 0) throw MeshError(s.mesh + ": " + e.what());
     throw MeshError(s.mesh + ": " + e.what() + "; rerun with --remesh to segment a semi-regular remeshing of it");
   } catch (const MeshError& e) {
+    // Recovery's manifold test speaks of vertices and faces from 0: say it again as the file counts them.
+    if (!remeshed && first_index_of(file.format) != 0)
+      if (const ValidationReport r = validate(file.mesh, first_index_of(file.format)); !r.manifold())
+        throw MeshError(s.mesh + ": not a manifold triangle mesh: " + r.first_problem);
     throw MeshError(s.mesh + ": " + e.what());
   }
   const int J = seg.hierarchy.depth();

@@ -49,7 +49,7 @@ struct Input {
 };
 Input load_semi_regular(const std::string& path, int max_levels) {
   Input in{read_mesh(path), {}};
-  const ValidationReport r = validate(in.file.mesh);
+  const ValidationReport r = validate(in.file.mesh, first_index_of(in.file.format));
   if (!r.manifold()) throw MeshError(path + ": not a manifold triangle mesh: " + r.first_problem);
   if (r.isolated_vertices > 0)
     throw MeshError(fmt::format("{}: {} isolated vertices (in no face); remove them first", path, r.isolated_vertices));

@@ -14,8 +14,9 @@
 
 namespace rugosa::cli {
 
-RemeshResult remesh_with_progress(const TriangleMesh& input, const std::string& source, RemeshOptions options) {
-  require_manifold(input, source);  // here, for a message with the file name; remesh() need not check again
+RemeshResult remesh_with_progress(const MeshFile& file, const std::string& source, RemeshOptions options) {
+  const TriangleMesh& input = file.mesh;
+  require_manifold(input, source, first_index_of(file.format));  // here, for a message with the file name; remesh() need not check again
   options.check_manifold = false;
   // Shown once the remeshing has taken a second: a small mesh with many folds can take longer than a large
   // smooth one, so the input's size does not tell.

@@ -1,6 +1,7 @@
 #pragma once
 // What `remesh` and `segment --remesh` share: remeshing with a progress bar, and its quality report.
 
+#include <rugosa/io.hpp>
 #include <rugosa/remesh.hpp>
 
 #include <nlohmann/json.hpp>
@@ -9,7 +10,7 @@
 namespace rugosa::cli {
 
 /// remesh() with a progress bar on stderr for inputs of 20,000 faces or more. Errors name `source`.
-RemeshResult remesh_with_progress(const TriangleMesh& input, const std::string& source, RemeshOptions options);
+RemeshResult remesh_with_progress(const MeshFile& file, const std::string& source, RemeshOptions options);
 
 /// The quality report: levels, base and output sizes, Hausdorff distances (% of the bounding-box diagonal),
 /// flipped and degenerate faces, how new vertices were placed, and the topology of input and output.

@@ -163,6 +163,15 @@ std::filesystem::path write_report(const std::filesystem::path& dir, const Repor
   if (report_script().size() < 16)
     throw Error("this rugosa was built without the report viewer: install Node.js, run scripts/setup.sh "
                 "(it fetches three.js into report/node_modules) and rebuild");
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec))
+    throw InputError(dir.string(), "", "no such folder (give the output folder of `rugosa segment`)");
+  if (std::filesystem::exists(dir / "lifting.json", ec))
+    throw InputError(dir.string(), "", "a `rugosa analyze` folder: the report needs the output folder of "
+                                       "`rugosa segment` (rugosa segment MESH -o DIR --report)");
+  if (std::filesystem::exists(dir / "level0" / "roughness.ply", ec))
+    throw InputError(dir.string(), "", "a `rugosa roughness` folder: the report needs the output folder of "
+                                       "`rugosa segment` (rugosa segment MESH -o DIR --report)");
   const std::filesystem::path summary_path = dir / "summary.json";
   Json summary;
   try {

@@ -489,7 +489,7 @@ void require_remeshable_size(const TriangleMesh& input) {
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (const Triangle& t : input.triangles)
     for (Index v : t) lo = lo.cwiseMin(input.positions[v]), hi = hi.cwiseMax(input.positions[v]);
-  const double diagonal = (hi - lo).norm(), lowest = std::ldexp(1.0, -200), highest = std::ldexp(1.0, 200);
+  const double diagonal = (hi - lo).stableNorm(), lowest = std::ldexp(1.0, -200), highest = std::ldexp(1.0, 200);
   if (!(diagonal >= lowest && diagonal <= highest))
     throw MeshError(
         fmt::format("bounding-box diagonal {:.3g}: remeshing needs it between {:.2g} and {:.2g} "

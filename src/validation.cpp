@@ -76,7 +76,8 @@ bool clearly_manifold(const TriangleMesh& mesh) {
 
 }  // namespace detail
 
-ValidationReport validate(const TriangleMesh& mesh) {
+ValidationReport validate(const TriangleMesh& mesh, Index first_index) {
+  const Index b = first_index;
   ValidationReport r;
   const Index nv = mesh.num_vertices();
   const Index nf = mesh.num_faces();
@@ -85,12 +86,12 @@ ValidationReport validate(const TriangleMesh& mesh) {
     for (Index v : mesh.triangles[f])
       if (v >= nv) {
         ++r.out_of_range_indices;
-        note(r.first_problem, fmt::format("face {} has vertex index {} but there are {} vertices", f, v, nv));
+        note(r.first_problem, fmt::format("face {} has vertex index {} but there are {} vertices", f + b, v + b, nv));
       }
   for (Index v = 0; v < nv; ++v)
     if (!mesh.positions[v].allFinite()) {
       ++r.nonfinite_coordinates;
-      note(r.first_problem, fmt::format("vertex {} has a non-finite coordinate", v));
+      note(r.first_problem, fmt::format("vertex {} has a non-finite coordinate", v + b));
     }
   if (r.out_of_range_indices > 0) return r;  // no adjacency can be built on bad indices
 
@@ -101,7 +102,7 @@ ValidationReport validate(const TriangleMesh& mesh) {
     const Triangle& t = mesh.triangles[f];
     if (is_degenerate(t)) {
       ++r.degenerate_faces;
-      note(r.first_problem, fmt::format("face {} repeats a vertex ({}, {}, {})", f, t[0], t[1], t[2]));
+      note(r.first_problem, fmt::format("face {} repeats a vertex ({}, {}, {})", f + b, t[0] + b, t[1] + b, t[2] + b));
       continue;
     }
     const Vec3 u = mesh.positions[t[1]] - mesh.positions[t[0]];
@@ -115,15 +116,15 @@ ValidationReport validate(const TriangleMesh& mesh) {
       for (const auto& [ee, g] : topo.extra_edge_faces) dup = dup || (ee == e && same(g));
     if (dup) {
       ++r.duplicate_faces;
-      note(r.first_problem, fmt::format("face {} uses the same vertices as an earlier face ({}, {}, {})", f, t[0],
-                                        t[1], t[2]));
+      note(r.first_problem, fmt::format("face {} uses the same vertices as an earlier face ({}, {}, {})", f + b,
+                                        t[0] + b, t[1] + b, t[2] + b));
     }
   }
 
   for (Index e = 0; e < topo.num_edges(); ++e) {
     if (topo.edge_face_count[e] > 2) {
       ++r.nonmanifold_edges;
-      note(r.first_problem, fmt::format("edge ({}, {}) is shared by {} faces", topo.edges[e][0], topo.edges[e][1],
+      note(r.first_problem, fmt::format("edge ({}, {}) is shared by {} faces", topo.edges[e][0] + b, topo.edges[e][1] + b,
                                         topo.edge_face_count[e]));
     } else if (topo.edge_face_count[e] == 2) {
       // Consistent orientation: the two faces traverse the edge in opposite directions.
@@ -145,7 +146,7 @@ ValidationReport validate(const TriangleMesh& mesh) {
     }
     if (count_fans(v, mesh, topo, scratch_faces, scratch_parent) > 1) {
       ++r.nonmanifold_vertices;
-      note(r.first_problem, fmt::format("vertex {} joins separate fans of faces", v));
+      note(r.first_problem, fmt::format("vertex {} joins separate fans of faces", v + b));
     }
   }
 
@@ -168,9 +169,9 @@ ValidationReport validate(const TriangleMesh& mesh) {
   return r;
 }
 
-void require_manifold(const TriangleMesh& mesh, const std::string& source) {
+void require_manifold(const TriangleMesh& mesh, const std::string& source, Index first_index) {
   if (detail::clearly_manifold(mesh)) return;  // the common case, without building a MeshTopology
-  const ValidationReport r = validate(mesh);
+  const ValidationReport r = validate(mesh, first_index);
   if (!r.manifold()) throw MeshError(source + ": not a manifold triangle mesh: " + r.first_problem);
 }
 

@@ -92,6 +92,10 @@ void save_decomposition(const fs::path& dir, const SubdivisionHierarchy& h, cons
 StoredDecomposition load_decomposition(const fs::path& dir) {
   StoredDecomposition s;
   const fs::path meta = dir / "lifting.json";
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) throw InputError(dir.string(), "", "no such folder (give the folder `rugosa analyze` wrote)");
+  if (!fs::is_directory(dir, ec))
+    throw InputError(dir.string(), "", "not a folder (give the folder `rugosa analyze` wrote)");
   if (!fs::exists(meta)) throw InputError(dir.string(), "", "not a rugosa analysis folder (no lifting.json)");
   int levels = 0;
   try {

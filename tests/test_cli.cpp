@@ -8,6 +8,7 @@
 #include <rugosa/io.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <fcntl.h>
@@ -954,6 +955,48 @@ TEST_F(Cli, EveryReadmeCommandLineRuns) {
       fs::remove_all(work);
     }
   EXPECT_EQ(runs, static_cast<int>(2 * lines.size()));
+}
+
+TEST_F(Cli, MessagesCountAsTheFileDoesAndSayWhatIsExpected) {
+  // OBJ numbers vertices and faces from 1; so do the messages about an OBJ file.
+  const fs::path dup = dir_ / "dup.obj", off_as_obj = dir_ / "off.obj", obj_as_off = dir_ / "obj.off";
+  std::ofstream(dup) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\nf 3 2 1\n";
+  CliResult r = run("check \"" + dup.string() + "\"");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "rugosa: error: " + dup.string() + ": not a manifold triangle mesh: face 3 uses the same vertices "
+                   "as an earlier face (3, 2, 1)\n");
+  r = run("segment \"" + dup.string() + "\" -o \"" + (dir_ / "seg").string() + "\"");
+  EXPECT_EQ(r.err, "rugosa: error: " + dup.string() + ": not a manifold triangle mesh: face 3 uses the same vertices "
+                   "as an earlier face (3, 2, 1)\n");
+  std::ofstream(dir_ / "short.obj") << "v 0 0 0\nv 1 0\n";
+  EXPECT_EQ(run("info \"" + (dir_ / "short.obj").string() + "\"").err,
+            "rugosa: error: " + (dir_ / "short.obj").string() + ": line 2: vertex 2 has fewer than 3 coordinates\n");
+  // The content decides over a wrong name where it leaves no doubt, and the message says what it looks like.
+  std::ofstream(off_as_obj) << "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  r = run("info \"" + off_as_obj.string() + "\" --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["format"], "off");
+  std::ofstream(obj_as_off) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  EXPECT_EQ(run("info \"" + obj_as_off.string() + "\"").err,
+            "rugosa: error: " + obj_as_off.string() + ": line 1: expected the OFF keyword, found 'v' (the content looks "
+            "like OBJ, the name says OFF)\n");
+  // A diagonal near the double range is finite.
+  const fs::path huge = dir_ / "huge.off";
+  std::ofstream(huge) << "OFF\n3 1 0\n0 0 0\n1e200 0 0\n0 1e200 0\n3 0 1 2\n";
+  r = run("info \"" + huge.string() + "\" --json");
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(r.out)["bbox"]["diagonal"].get<double>(), std::sqrt(2.0) * 1e200);
+  // Folders of the wrong kind, or none.
+  const fs::path sphere = dir_ / "sphere.ply", wavelets = dir_ / "wavelets";
+  ASSERT_EQ(run("example sphere --levels 2 -o \"" + sphere.string() + "\"").code, 0);
+  ASSERT_EQ(run("analyze \"" + sphere.string() + "\" -o \"" + wavelets.string() + "\"").code, 0);
+  r = run("report \"" + wavelets.string() + "\"");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "rugosa: error: " + wavelets.string() + ": a `rugosa analyze` folder: the report needs the output "
+                   "folder of `rugosa segment` (rugosa segment MESH -o DIR --report)\n");
+  r = run("synthesize \"" + (dir_ / "nowhere").string() + "\" -o \"" + (dir_ / "x.ply").string() + "\"");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "rugosa: error: " + (dir_ / "nowhere").string() + ": no such folder (give the folder `rugosa "
+                   "analyze` wrote)\n");
 }
 
 TEST_F(Cli, UsageErrorsExitTwo) {

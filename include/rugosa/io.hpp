@@ -26,6 +26,10 @@ enum class Precision { Float32, Float64 };
 /// The format named by a path's extension (case-insensitive .off .obj .ply .stl), if any.
 std::optional<MeshFormat> format_from_extension(const std::filesystem::path& path);
 
+/// The number a format gives its first vertex and face (1 for OBJ, 0 for the others): messages about a mesh read
+/// from a file count as the file does.
+Index first_index_of(MeshFormat format);
+
 /// Options of read_mesh().
 struct ReadOptions {
   std::optional<MeshFormat> format;  ///< default: from the extension, else from the content

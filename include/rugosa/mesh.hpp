@@ -34,8 +34,8 @@ struct TriangleMesh {
 struct BoundingBox {
   Vec3 min = Vec3::Constant(std::numeric_limits<double>::infinity());
   Vec3 max = Vec3::Constant(-std::numeric_limits<double>::infinity());
-  /// Length of the diagonal, 0 for an empty box.
-  double diagonal() const noexcept { return (max.array() >= min.array()).all() ? (max - min).norm() : 0.0; }
+  /// Length of the diagonal (without overflow for coordinates near the double range), 0 for an empty box.
+  double diagonal() const noexcept { return (max.array() >= min.array()).all() ? (max - min).stableNorm() : 0.0; }
 };
 
 /// Bounding box of all positions (isolated vertices included).

@@ -34,11 +34,13 @@ struct ValidationReport {
   }
 };
 
-/// Validates `mesh` in O(#V + #F). Never throws for a bad mesh: it reports.
-ValidationReport validate(const TriangleMesh& mesh);
+/// Validates `mesh` in O(#V + #F). Never throws for a bad mesh: it reports. `first_index` is the number the
+/// messages give the first vertex and face: 0, or 1 for a mesh read from OBJ (first_index_of() in io.hpp), so
+/// that they count as the file does.
+ValidationReport validate(const TriangleMesh& mesh, Index first_index = 0);
 
 /// Throws MeshError naming `source` and the first problem unless `validate(mesh).manifold()`.
 /// Orientation, isolated vertices and zero-area faces are tolerated.
-void require_manifold(const TriangleMesh& mesh, const std::string& source);
+void require_manifold(const TriangleMesh& mesh, const std::string& source, Index first_index = 0);
 
 }  // namespace rugosa

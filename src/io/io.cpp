@@ -119,7 +119,16 @@ class FileBytes {
   std::string data_;
 };
 
-MeshFormat sniff(std::string_view b, const std::string& name) {
+// A binary STL's triangle count (bytes 80-83) gives its exact size.
+bool sized_as_binary_stl(std::string_view b) {
+  if (b.size() < 84) return false;
+  std::uint32_t n = 0;
+  std::memcpy(&n, b.data() + 80, 4);
+  return 84 + 50 * std::uint64_t{n} == b.size();
+}
+
+// The format the content shows, when it shows one.
+std::optional<MeshFormat> content_format(std::string_view b) {
   std::size_t i = 0;
   while (i < b.size() && std::isspace(static_cast<unsigned char>(b[i]))) ++i;
   const std::string_view s = b.substr(i);
@@ -129,12 +138,29 @@ MeshFormat sniff(std::string_view b, const std::string& name) {
   if (s.starts_with("solid")) return MeshFormat::Stl;
   for (const char* key : {"v ", "f ", "#", "o ", "g ", "mtllib", "vn ", "vt "})
     if (s.starts_with(key)) return MeshFormat::Obj;
-  if (b.size() >= 84) {
-    std::uint32_t n = 0;
-    std::memcpy(&n, b.data() + 80, 4);
-    if (84 + 50 * std::uint64_t{n} == b.size()) return MeshFormat::Stl;
-  }
+  if (sized_as_binary_stl(b)) return MeshFormat::Stl;
+  return std::nullopt;
+}
+
+// The content's format where it leaves no doubt (a PLY or OFF header), whatever the file is named.
+std::optional<MeshFormat> certain_content_format(std::string_view b) {
+  const auto f = content_format(b);
+  return f == MeshFormat::Ply || f == MeshFormat::Off ? f : std::nullopt;
+}
+
+MeshFormat sniff(std::string_view b, const std::string& name) {
+  if (const auto f = content_format(b)) return *f;
   throw InputError(name, "", "unknown mesh format (use a .off, .obj, .ply or .stl file)");
+}
+
+const char* format_label(MeshFormat f) {
+  switch (f) {
+    case MeshFormat::Off: return "OFF";
+    case MeshFormat::Obj: return "OBJ";
+    case MeshFormat::Ply: return "PLY";
+    case MeshFormat::Stl: return "STL";
+  }
+  return "?";
 }
 
 }  // namespace
@@ -148,6 +174,8 @@ std::optional<MeshFormat> format_from_extension(const std::filesystem::path& pat
   return std::nullopt;
 }
 
+Index first_index_of(MeshFormat format) { return format == MeshFormat::Obj ? 1 : 0; }
+
 MeshFile read_mesh_from_memory(std::string_view bytes, const std::string& name, const ReadOptions& options) {
   if (bytes.empty()) throw InputError(name, "", "empty file");
   const MeshFormat format = options.format ? *options.format : sniff(bytes, name);
@@ -159,7 +187,12 @@ MeshFile read_mesh_from_memory(std::string_view bytes, const std::string& name, 
       case MeshFormat::Stl: return io_detail::read_stl(bytes, name, options);
     }
   } catch (const InputError& e) {
-    if (e.file().empty()) throw InputError(name, e.location(), e.problem());  // from FaceSink
+    // Where the content looks like another format than the name says, the message says so.
+    const auto looks = content_format(bytes);
+    const std::string hint = looks && *looks != format ? fmt::format(" (the content looks like {}, the name says {})",
+                                                                     format_label(*looks), format_label(format))
+                                                       : "";
+    if (e.file().empty() || !hint.empty()) throw InputError(name, e.location(), e.problem() + hint);
     throw;
   } catch (const std::bad_alloc&) {
     throw InputError(name, "", "out of memory while reading");
@@ -169,8 +202,14 @@ MeshFile read_mesh_from_memory(std::string_view bytes, const std::string& name, 
 
 MeshFile read_mesh(const std::filesystem::path& path, const ReadOptions& options) {
   ReadOptions opts = options;
-  if (!opts.format) opts.format = format_from_extension(path);
   FileBytes bytes(path);
+  if (!opts.format) {
+    opts.format = format_from_extension(path);
+    // A PLY or OFF header decides over the name (an OFF file saved as .obj).
+    // (A binary STL's free-text header may start like anything: its size decides.)
+    const auto certain = certain_content_format(bytes.view());
+    if (certain && !(opts.format == MeshFormat::Stl && sized_as_binary_stl(bytes.view()))) opts.format = certain;
+  }
   return read_mesh_from_memory(bytes.view(), path.string(), opts);
 }
 

@@ -1,5 +1,6 @@
 // Wavefront OBJ reader: `v` and `f` lines (with v, v/vt, v//vn, v/vt/vn corners and negative indices);
-// every other statement (vt, vn, g, o, s, usemtl, mtllib, l, p, ...) is skipped.
+// every other statement (vt, vn, g, o, s, usemtl, mtllib, l, p, ...) is skipped. Messages number vertices from 1, as
+// OBJ does.
 
 #include "io/io_internal.hpp"
 
@@ -26,10 +27,10 @@ MeshFile read_obj(std::string_view bytes, const std::string& name, const ReadOpt
     if (key == "v") {
       Vec3 p;
       for (int c = 0; c < 3; ++c) {
-        if (cur.at_line_end('#')) cur.fail(fmt::format("vertex {} has fewer than 3 coordinates", mesh.positions.size()));
+        if (cur.at_line_end('#')) cur.fail(fmt::format("vertex {} has fewer than 3 coordinates", mesh.positions.size() + 1));
         p[c] = cur.number("a coordinate");
       }
-      if (!p.allFinite()) cur.fail(fmt::format("vertex {} has a non-finite coordinate", mesh.positions.size()));
+      if (!p.allFinite()) cur.fail(fmt::format("vertex {} has a non-finite coordinate", mesh.positions.size() + 1));
       if (mesh.positions.size() >= 0xfffffffeULL) cur.fail("more vertices than rugosa's 32-bit indices allow");
       mesh.positions.push_back(p);
     } else if (key == "f") {
