@@ -577,7 +577,11 @@ TEST_F(Cli, SegmentKeepsMeasuresAndClassesAndTheReportCarriesThem) {
 
   r = run("report \"" + (dir_ / "nothing").string() + "\"");
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err, "rugosa: error: " + (dir_ / "nothing" / "summary.json").string() +
+  EXPECT_EQ(r.err, "rugosa: error: " + (dir_ / "nothing").string() +
+                       ": no such folder (give the output folder of `rugosa segment`)\n");
+  fs::create_directories(dir_ / "empty");
+  r = run("report \"" + (dir_ / "empty").string() + "\"");
+  EXPECT_EQ(r.err, "rugosa: error: " + (dir_ / "empty" / "summary.json").string() +
                        ": cannot open it: is this a `rugosa segment` output folder?\n");
   {
     std::ofstream(out / "summary.json") << "{\"levels\": [";
