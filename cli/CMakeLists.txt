@@ -23,7 +23,7 @@ add_custom_command(OUTPUT ${report_assets}
   DEPENDS rugosa_embed_files ${report_dir}/src/template.html ${report_script}
   VERBATIM)
 
-add_executable(rugosa_cli main.cpp commands_mesh.cpp commands_wavelet.cpp commands_roughness.cpp commands_segment.cpp commands_compare.cpp
+add_executable(rugosa_cli main.cpp commands_mesh.cpp commands_wavelet.cpp commands_roughness.cpp commands_segment.cpp commands_compare.cpp commands_repair.cpp
                commands_report.cpp commands_remesh.cpp remesh_report.cpp figures.cpp report.cpp ${report_assets})
 set_target_properties(rugosa_cli PROPERTIES OUTPUT_NAME rugosa)
 target_include_directories(rugosa_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -24,6 +24,9 @@ MeshError no_levels_error(const std::string& path, const TriangleMesh& mesh, con
 /// --overwrite: write into a non-empty output folder that rugosa did not write (its other files are left).
 void add_overwrite_flag(CLI::App* cmd, bool& overwrite);
 
+/// --triangulate: split polygons into triangles on reading (every command that reads a mesh has it).
+void add_triangulate_flag(CLI::App* cmd, bool& triangulate);
+
 void add_info_command(CLI::App& app);
 void add_check_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
@@ -37,5 +40,6 @@ void add_segment_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_report_command(CLI::App& app);
 void add_remesh_command(CLI::App& app);
+void add_repair_command(CLI::App& app);
 
 }  // namespace rugosa::cli

@@ -39,7 +39,7 @@ scored against REF over the N faces of the mesh; labels are names only (any inte
 
 struct CompareSettings {
   std::string seg, ref, reference_set, mesh;
-  bool json = false, area_weighted = false;
+  bool json = false, area_weighted = false, triangulate = false;
 };
 
 // The .seg files of a folder, or the files a glob pattern matches, sorted by name.
@@ -98,7 +98,7 @@ void run_compare(const CompareSettings& s) {
   if (s.ref.empty() == s.reference_set.empty())
     throw InvalidArgument("compare: give one reference, REF or --reference-set, not " +
                           std::string(s.ref.empty() ? "neither" : "both"));
-  const MeshFile file = read_mesh(s.mesh);
+  const MeshFile file = read_mesh(s.mesh, {.triangulate = s.triangulate});
   const std::vector<std::int64_t> seg = labels_for(s.seg, file, s.mesh);
   const CompareOptions options{.area_weighted = s.area_weighted};
   if (!s.ref.empty()) {
@@ -144,6 +144,7 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--mesh", s->mesh, "The mesh both label")->required();
   cmd->add_flag("--area-weighted", s->area_weighted, "Rand index, GCE and LCE weighted by face area");
   cmd->add_flag("--json", s->json, "Print one JSON object");
+  add_triangulate_flag(cmd, s->triangulate);
   cmd->footer(kFormulas);
   cmd->callback([s] { run_compare(*s); });
 }

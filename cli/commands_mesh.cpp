@@ -21,6 +21,12 @@
 
 namespace rugosa::cli {
 
+void add_triangulate_flag(CLI::App* cmd, bool& triangulate) {
+  cmd->add_flag("--triangulate", triangulate,
+                "Split polygons into triangles instead of refusing them: quads along the shorter diagonal, other "
+                "simple polygons by ear clipping");
+}
+
 void add_overwrite_flag(CLI::App* cmd, bool& overwrite) {
   cmd->add_flag("--overwrite", overwrite,
                 "Write into a non-empty folder that rugosa did not write (its other files are left alone); a folder "
@@ -246,11 +252,12 @@ void run_check(const CheckSettings& s) {
 struct CoarsenSettings {
   std::string input, output;
   int level = 0;
+  bool triangulate = false;
 };
 
 void run_coarsen(const CoarsenSettings& s) {
   prepare_mesh_output(s.output);
-  const MeshFile file = read_mesh(s.input);
+  const MeshFile file = read_mesh(s.input, {.triangulate = s.triangulate});
   require_manifold(file.mesh, s.input, first_index_of(file.format));
   const SubdivisionHierarchy h = recover_hierarchy(file.mesh, {.check_manifold = false});
   if (h.depth() == 0) throw no_levels_error(s.input, file.mesh, h);
@@ -272,6 +279,7 @@ void add_coarsen_command(CLI::App& app) {
   cmd->add_option("mesh", s->input, "Semi-regular mesh file")->required();
   cmd->add_option("--level", s->level, "Level j (0 = base mesh)")->required()->check(CLI::NonNegativeNumber);
   cmd->add_option("-o,--output", s->output, "Output mesh")->required();
+  add_triangulate_flag(cmd, s->triangulate);
   cmd->callback([s] { run_coarsen(*s); });
 }
 
@@ -280,7 +288,7 @@ void add_info_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("info", "Counts, bounding box, components, boundaries, genus, manifoldness");
   cmd->add_option("mesh", s->mesh, "Mesh file (.off .obj .ply .stl)")->required();
   cmd->add_flag("--json", s->json, "Print one JSON object on stdout");
-  cmd->add_flag("--triangulate", s->triangulate, "Fan-split convex polygons instead of rejecting them");
+  add_triangulate_flag(cmd, s->triangulate);
   cmd->add_option("--levels", s->max_levels, "Recover at most this many subdivision levels")->check(CLI::NonNegativeNumber);
   cmd->callback([s] { run_info(*s); });
 }
@@ -295,7 +303,7 @@ void add_check_command(CLI::App& app) {
                   "with faces; default: any route through the pipeline (segment, or segment --remesh)")
       ->check(CLI::IsMember({"pipeline", "segment", "analyze", "remesh"}))
       ->default_val("pipeline");
-  cmd->add_flag("--triangulate", s->triangulate, "Fan-split convex polygons instead of rejecting them");
+  add_triangulate_flag(cmd, s->triangulate);
   cmd->callback([s] { run_check(*s); });
 }
 
@@ -306,7 +314,7 @@ void add_convert_command(CLI::App& app) {
   cmd->add_option("-o,--output", s->output, "Output mesh")->required();
   cmd->add_flag("--ascii", s->ascii, "ASCII PLY or STL instead of binary");
   cmd->add_flag("--float", s->single, "PLY coordinates as float32 (default: the input's precision)");
-  cmd->add_flag("--triangulate", s->triangulate, "Fan-split convex polygons instead of rejecting them");
+  add_triangulate_flag(cmd, s->triangulate);
   cmd->add_flag("--no-validate", s->no_validate, "Convert even a non-manifold mesh");
   cmd->add_option("--shuffle", s->shuffle_seed,
                   "Write vertices and faces in a random order from this seed (each face from a random corner)");

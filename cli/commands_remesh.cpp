@@ -21,7 +21,7 @@ void add_remesh_command(CLI::App& app) {
     std::size_t max_faces = RemeshOptions{}.max_faces;
     double max_hausdorff = 0.5;
     int unfold_rounds = RemeshOptions{}.unfold_rounds;
-    bool json = false;
+    bool json = false, triangulate = false;
   };
   auto s = std::make_shared<Settings>();
   CLI::App* cmd = app.add_subcommand("remesh", "Remesh any manifold triangle mesh into a semi-regular mesh");
@@ -48,9 +48,10 @@ void add_remesh_command(CLI::App& app) {
       ->default_val(RemeshOptions{}.unfold_rounds)
       ->check(CLI::Range(0, 16));
   cmd->add_flag("--json", s->json, "Print the quality report as one JSON object");
+  add_triangulate_flag(cmd, s->triangulate);
   cmd->callback([s] {
     prepare_mesh_output(s->output);
-    const MeshFile file = read_mesh(s->input);
+    const MeshFile file = read_mesh(s->input, {.triangulate = s->triangulate});
     const RemeshResult r = remesh_with_progress(file, s->input,
                                                 {.levels = s->levels,
                                                  .base_faces = s->base_faces,

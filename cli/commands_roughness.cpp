@@ -59,7 +59,7 @@ struct RoughnessSettings {
   std::vector<std::string> measures;
   std::string predict = "midpoint", update = "none";
   double stretch = 5.0, radius = 3.0;
-  bool snapshots = false, overwrite = false;
+  bool snapshots = false, overwrite = false, triangulate = false;
   std::vector<double> view = {35, 17};
 };
 
@@ -71,7 +71,7 @@ void run_roughness(const RoughnessSettings& s) {
   if (std::find(measures.begin(), measures.end(), color) == measures.end()) measures.push_back(color);
 
   prepare_output_folder(s.dir, s.overwrite);
-  const MeshFile file = read_mesh(s.mesh);
+  const MeshFile file = read_mesh(s.mesh, {.triangulate = s.triangulate});
   require_manifold(file.mesh, s.mesh, first_index_of(file.format));
   const SubdivisionHierarchy h = recover_hierarchy(file.mesh, {.check_manifold = false});  // checked above
   if (h.depth() == 0) throw no_levels_error(s.mesh, file.mesh, h);
@@ -170,6 +170,7 @@ void add_roughness_command(CLI::App& app) {
   cmd->add_option("mesh", s->mesh, "Semi-regular mesh")->required();
   cmd->add_option("-o,--output", s->dir, "Output folder")->required();
   add_overwrite_flag(cmd, s->overwrite);
+  add_triangulate_flag(cmd, s->triangulate);
   cmd->add_option("--level", s->level, "Analysis level j (0 = base) or all")->default_val("all");
   cmd->add_option("--measures", s->measures,
                   "Measures (default all): norm log_norm angle_half angle_full kmin kmax curvature_deviation "

@@ -33,7 +33,7 @@ struct SegmentSettings {
   int clusters = 2, regions = 10, color_level = -1;
   std::uint64_t seed = 1;
   double threshold = -1;
-  bool auto_threshold = false, snapshots = false, report = false, remesh = false, overwrite = false;
+  bool auto_threshold = false, snapshots = false, report = false, remesh = false, overwrite = false, triangulate = false;
   int remesh_levels = 4;
   std::size_t base_faces = 0;
   std::size_t max_faces = RemeshOptions{}.max_faces;
@@ -64,7 +64,7 @@ void run_segment(const SegmentSettings& s) {
     throw InvalidArgument("--threshold and --auto-threshold: give one threshold, not both");
   prepare_output_folder(s.dir, s.overwrite);
   const auto start = std::chrono::steady_clock::now();
-  const MeshFile file = read_mesh(s.mesh);
+  const MeshFile file = read_mesh(s.mesh, {.triangulate = s.triangulate});
   const double seconds_read = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // With --remesh the pipeline runs on a semi-regular remeshing, and the labels come back to the original.
   // Without, segment() checks that the mesh is manifold, on the half-edges its hierarchy recovery builds.
@@ -106,9 +106,9 @@ void run_segment(const SegmentSettings& s) {
     throw MeshError(s.mesh + ": " + e.what() + "; rerun with --remesh to segment a semi-regular remeshing of it");
   } catch (const MeshError& e) {
     // Recovery's manifold test speaks of vertices and faces from 0: say it again as the file counts them.
-    if (!remeshed && first_index_of(file.format) != 0)
+    if (!remeshed && dynamic_cast<const NotManifold*>(&e))
       if (const ValidationReport r = validate(file.mesh, first_index_of(file.format)); !r.manifold())
-        throw MeshError(s.mesh + ": not a manifold triangle mesh: " + r.first_problem);
+        throw NotManifold(s.mesh, r.first_problem, r.repairable());
     throw MeshError(s.mesh + ": " + e.what());
   }
   const int J = seg.hierarchy.depth();
@@ -258,6 +258,7 @@ void add_segment_command(CLI::App& app) {
   cmd->add_option("mesh", s->mesh, "Semi-regular mesh")->required();
   cmd->add_option("-o,--output", s->dir, "Output folder")->required();
   add_overwrite_flag(cmd, s->overwrite);
+  add_triangulate_flag(cmd, s->triangulate);
   cmd->add_option("--clusters", s->clusters, "K of K-means")->default_val(2)->check(CLI::Range(1, 64));
   cmd->add_option("--regions", s->regions, "Target number of regions after merging")->default_val(10)->check(CLI::Range(1, 1 << 30));
   cmd->add_option("--level", s->level, "Analysis level to segment (0 = base) or all")->default_val("all");

@@ -22,7 +22,7 @@ namespace {
 
 struct LiftingSettings {
   std::string predict = "midpoint", update = "none", order = "pu";
-  bool normalize = false;
+  bool normalize = false, triangulate = false;
   int max_levels = -1;
   LiftingOptions options() const {
     return {.predict = parse_prediction(predict), .update = parse_update(update), .order = parse_order(order),
@@ -31,6 +31,7 @@ struct LiftingSettings {
 };
 
 void add_lifting_options(CLI::App* cmd, LiftingSettings& s) {
+  add_triangulate_flag(cmd, s.triangulate);
   cmd->add_option("--predict", s.predict, "Prediction: midpoint, butterfly, zorin or compact")
       ->check(CLI::IsMember({"midpoint", "butterfly", "zorin", "compact"}))
       ->default_val("midpoint");
@@ -47,10 +48,10 @@ struct Input {
   MeshFile file;
   SubdivisionHierarchy hierarchy;
 };
-Input load_semi_regular(const std::string& path, int max_levels) {
-  Input in{read_mesh(path), {}};
+Input load_semi_regular(const std::string& path, int max_levels, bool triangulate) {
+  Input in{read_mesh(path, {.triangulate = triangulate}), {}};
   const ValidationReport r = validate(in.file.mesh, first_index_of(in.file.format));
-  if (!r.manifold()) throw MeshError(path + ": not a manifold triangle mesh: " + r.first_problem);
+  if (!r.manifold()) throw NotManifold(path, r.first_problem, r.repairable());
   if (r.isolated_vertices > 0)
     throw MeshError(fmt::format("{}: {} isolated vertices (in no face); remove them first", path, r.isolated_vertices));
   in.hierarchy = recover_hierarchy(in.file.mesh, {.max_levels = max_levels, .check_manifold = false});
@@ -82,7 +83,7 @@ struct AnalyzeSettings {
 void run_analyze(const AnalyzeSettings& s) {
   prepare_output_folder(s.dir, s.overwrite);
   const LiftingOptions options = s.lifting.options();
-  const Input in = load_semi_regular(s.mesh, s.lifting.max_levels);
+  const Input in = load_semi_regular(s.mesh, s.lifting.max_levels, s.lifting.triangulate);
   const LiftingTransform t(in.hierarchy, options);
   const std::vector<Vec3> x = level_ordered_positions(in.hierarchy, in.file.mesh);
   const WaveletDecomposition d = t.analyze(x);
@@ -151,7 +152,7 @@ void run_filter(const FilterSettings& s) {
   if ((s.keep < 0) == (s.threshold < 0)) throw InvalidArgument("filter needs exactly one of --keep and --threshold");
   prepare_mesh_output(s.output);
   const LiftingOptions options = s.lifting.options();
-  const Input in = load_semi_regular(s.mesh, s.lifting.max_levels);
+  const Input in = load_semi_regular(s.mesh, s.lifting.max_levels, s.lifting.triangulate);
   const LiftingTransform t(in.hierarchy, options);
   const std::vector<Vec3> x = level_ordered_positions(in.hierarchy, in.file.mesh);
   WaveletDecomposition d = t.analyze(x);

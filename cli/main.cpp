@@ -8,6 +8,7 @@
 #include <rugosa/platform.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <fmt/format.h>
 
 int main(int argc, char** argv) {
@@ -29,12 +30,19 @@ int main(int argc, char** argv) {
   rugosa::cli::add_compare_command(app);
   rugosa::cli::add_report_command(app);
   rugosa::cli::add_remesh_command(app);
+  rugosa::cli::add_repair_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
+    return 2;
+  } catch (const rugosa::NotManifold& e) {  // offers the way in
+    std::error_code ec;
+    const bool file = !e.source().empty() && std::filesystem::is_regular_file(e.source(), ec);
+    fmt::print(stderr, "rugosa: error: {}{}\n", e.what(),
+               e.repairable() && file ? fmt::format("; `rugosa repair {} -o FIXED.ply` can fix it", e.source()) : "");
     return 2;
   } catch (const rugosa::Error& e) {  // InputError, MeshError, OutputError: the user's file or folder
     fmt::print(stderr, "rugosa: error: {}\n", e.what());

@@ -19,6 +19,7 @@ add_library(rugosa
   closest_point.cpp
   remesh_surface.cpp
   remesh_levels.cpp
+  repair.cpp
   examples.cpp
   io/io.cpp
   io/read_off.cpp

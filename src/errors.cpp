@@ -15,4 +15,9 @@ InputError::InputError(std::string file, std::string location, std::string probl
       location_(std::move(location)),
       problem_(std::move(problem)) {}
 
+NotManifold::NotManifold(std::string source, const std::string& problem, bool repairable)
+    : MeshError((source.empty() ? "" : source + ": ") + "not a manifold triangle mesh: " + problem),
+      source_(std::move(source)),
+      repairable_(repairable) {}
+
 }  // namespace rugosa

@@ -725,7 +725,7 @@ int build_canonical(SubdivisionHierarchy& h, const TriangleMesh& mesh, std::vect
 void refuse_nonmanifold(const TriangleMesh& mesh) {
   const TriangleMesh connectivity{std::vector<Vec3>(mesh.num_vertices(), Vec3::Zero()), mesh.triangles};
   const ValidationReport r = validate(connectivity);
-  if (!r.manifold()) throw MeshError("not a manifold triangle mesh: " + r.first_problem);
+  if (!r.manifold()) throw NotManifold("", r.first_problem, r.repairable());
 }
 
 }  // namespace

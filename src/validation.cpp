@@ -172,7 +172,7 @@ ValidationReport validate(const TriangleMesh& mesh, Index first_index) {
 void require_manifold(const TriangleMesh& mesh, const std::string& source, Index first_index) {
   if (detail::clearly_manifold(mesh)) return;  // the common case, without building a MeshTopology
   const ValidationReport r = validate(mesh, first_index);
-  if (!r.manifold()) throw MeshError(source + ": not a manifold triangle mesh: " + r.first_problem);
+  if (!r.manifold()) throw NotManifold(source, r.first_problem, r.repairable());
 }
 
 }  // namespace rugosa

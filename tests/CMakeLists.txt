@@ -12,6 +12,7 @@ add_executable(rugosa_tests
   test_roughness.cpp
   test_segmentation.cpp
   test_compare.cpp
+  test_repair.cpp
   test_cli.cpp
   test_cgal_data.cpp
   test_remesh.cpp

@@ -71,6 +71,13 @@ class Cli : public ::testing::Test {
 
 const fs::path kBad = fs::path(RUGOSA_TEST_DIR) / "bad";
 
+// What the CLI adds to a message about a mesh that `rugosa repair` can make manifold.
+std::string repair_hint(const std::string& message, const fs::path& file) {
+  return message.rfind("not a manifold triangle mesh: ", 0) == 0 && message.find("non-finite") == std::string::npos
+             ? "; `rugosa repair " + file.string() + " -o FIXED.ply` can fix it"
+             : "";
+}
+
 }  // namespace
 
 TEST_F(Cli, BadCorpusGivesExitTwoOneLineAndNoOutput) {
@@ -85,7 +92,7 @@ TEST_F(Cli, BadCorpusGivesExitTwoOneLineAndNoOutput) {
       {"index_out_of_range.obj", "line 4: vertex index 9 is out of range (3 vertices in the file)"},
       {"huge_count.off", "line 2: header declares 4000000000 vertices but only 7 bytes follow"},
       {"huge_claim.off", "line 2: header declares 100000000 vertices but only 27 bytes follow"},
-      {"quads.off", "line 7: face has 4 vertices; rugosa needs triangles (--triangulate fan-splits convex polygons)"},
+      {"quads.off", "line 7: face has 4 vertices; rugosa needs triangles (--triangulate splits polygons into triangles)"},
       {"cut_short.ply", "byte 230: unexpected end of file in face 1 of 2 (binary PLY cut short)"},
       {"wrong_size.stl", "byte 80: binary STL declares 3 triangles (234 bytes) but the file has 184 bytes"},
       {"broken.stl", "line 7: expected 'endloop', found 'endfacet'"},
@@ -101,7 +108,7 @@ TEST_F(Cli, BadCorpusGivesExitTwoOneLineAndNoOutput) {
       const fs::path out = dir_ / "out" / (std::string("result.") + ext);
       const CliResult r = run("convert \"" + in.string() + "\" -o \"" + out.string() + "\"");
       EXPECT_EQ(r.code, 2) << file;
-      EXPECT_EQ(r.err, "rugosa: error: " + in.string() + ": " + message + "\n") << file;
+      EXPECT_EQ(r.err, "rugosa: error: " + in.string() + ": " + message + repair_hint(message, in) + "\n") << file;
       EXPECT_TRUE(r.out.empty()) << file;
       EXPECT_TRUE(fs::is_empty(dir_ / "out")) << file << ": output left behind";
     }
@@ -125,7 +132,7 @@ TEST_F(Cli, RemeshRefusesNonManifoldMeshesWithTheConvertMessage) {
                                        "segment --remesh \"" + in.string() + "\" -o \"" + folder.string() + "\""}) {
       const CliResult r = run(command);
       EXPECT_EQ(r.code, 2) << command;
-      EXPECT_EQ(r.err, "rugosa: error: " + in.string() + ": " + message + "\n") << command;
+      EXPECT_EQ(r.err, "rugosa: error: " + in.string() + ": " + message + repair_hint(message, in) + "\n") << command;
       EXPECT_FALSE(fs::exists(out)) << command;
       EXPECT_FALSE(fs::exists(folder)) << command;
     }
@@ -142,7 +149,7 @@ TEST_F(Cli, SegmentRefusesNonManifoldMeshesWithTheConvertMessage) {
     const fs::path in = kBad / file, out = dir_ / "segmented";
     const CliResult r = run("segment \"" + in.string() + "\" -o \"" + out.string() + "\"");
     EXPECT_EQ(r.code, 2) << file;
-    EXPECT_EQ(r.err, "rugosa: error: " + in.string() + ": " + message + "\n") << file;
+    EXPECT_EQ(r.err, "rugosa: error: " + in.string() + ": " + message + repair_hint(message, in) + "\n") << file;
     EXPECT_FALSE(fs::exists(out)) << file;
   }
 }
@@ -941,6 +948,7 @@ TEST_F(Cli, EveryReadmeCommandLineRuns) {
   fs::copy_file(fixture / "venus.truth.seg", fixture / "humans" / "1.seg");
   fs::copy_file(fixture / "venus.truth.seg", fixture / "humans" / "2.seg");
   fs::copy_file(tetrahedron_file(), fixture / "armadillo.off");
+  std::ofstream(fixture / "broken.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv -1 0 0\nv -1 -1 0\nf 1 2 3\nf 1 4 5\n";
   fs::copy_file(fixture / "venus.off", fixture / "mesh.off");  // semi-regular: `check --for segment` passes
   ASSERT_EQ(in_fixture("example sphere --levels 3 -o sphere.ply"), 0);
   ASSERT_EQ(in_fixture("segment venus.off -o out"), 0);
@@ -967,11 +975,12 @@ TEST_F(Cli, MessagesCountAsTheFileDoesAndSayWhatIsExpected) {
   std::ofstream(dup) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\nf 3 2 1\n";
   CliResult r = run("check \"" + dup.string() + "\"");
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err, "rugosa: error: " + dup.string() + ": not a manifold triangle mesh: face 3 uses the same vertices "
-                   "as an earlier face (3, 2, 1)\n");
+  const std::string dup_message = "rugosa: error: " + dup.string() + ": not a manifold triangle mesh: face 3 uses the "
+                                  "same vertices as an earlier face (3, 2, 1); `rugosa repair " + dup.string() +
+                                  " -o FIXED.ply` can fix it\n";
+  EXPECT_EQ(r.err, dup_message);
   r = run("segment \"" + dup.string() + "\" -o \"" + (dir_ / "seg").string() + "\"");
-  EXPECT_EQ(r.err, "rugosa: error: " + dup.string() + ": not a manifold triangle mesh: face 3 uses the same vertices "
-                   "as an earlier face (3, 2, 1)\n");
+  EXPECT_EQ(r.err, dup_message);
   std::ofstream(dir_ / "short.obj") << "v 0 0 0\nv 1 0\n";
   EXPECT_EQ(run("info \"" + (dir_ / "short.obj").string() + "\"").err,
             "rugosa: error: " + (dir_ / "short.obj").string() + ": line 2: vertex 2 has fewer than 3 coordinates\n");
@@ -1001,6 +1010,44 @@ TEST_F(Cli, MessagesCountAsTheFileDoesAndSayWhatIsExpected) {
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "rugosa: error: " + (dir_ / "nowhere").string() + ": no such folder (give the folder `rugosa "
                    "analyze` wrote)\n");
+}
+
+// Quads and non-manifold meshes have a way in: --triangulate on every command, and `rugosa repair`.
+TEST_F(Cli, QuadsAndNonManifoldMeshesHaveAWayIn) {
+  // A cube of non-planar quads (one corner pushed out), as scans have them.
+  const fs::path quads = dir_ / "cube.obj", bowtie = dir_ / "bowtie.obj", fixed = dir_ / "fixed.ply";
+  std::ofstream(quads) << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1.3 1.3 1.3\nv 0 1 1\n"
+                          "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+  CliResult r = run("segment \"" + quads.string() + "\" --remesh -o \"" + (dir_ / "seg").string() + "\"");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("(--triangulate splits polygons into triangles)"), std::string::npos) << r.err;
+  for (const std::string& command :
+       {"segment \"" + quads.string() + "\" --remesh --remesh-levels 2 -o \"" + (dir_ / "seg").string() + "\"",
+        "remesh \"" + quads.string() + "\" --levels 2 -o \"" + (dir_ / "r.ply").string() + "\"",
+        "check \"" + quads.string() + "\"", "info \"" + quads.string() + "\"",
+        "convert \"" + quads.string() + "\" -o \"" + (dir_ / "c.off").string() + "\""}) {
+    r = run(command + " --triangulate");
+    EXPECT_EQ(r.code, 0) << command << "\n" << r.err;
+  }
+  EXPECT_EQ(rugosa::read_mesh(dir_ / "c.off").mesh.num_faces(), 12u);
+  // Two fans on one vertex (ogre.obj has such vertices): refused with the way out, which works.
+  std::ofstream(bowtie) << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv -1 0 0\nv -1 -1 0\nf 1 2 3\nf 1 4 5\n";
+  r = run("check \"" + bowtie.string() + "\"");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "rugosa: error: " + bowtie.string() + ": not a manifold triangle mesh: vertex 1 joins separate "
+                   "fans of faces; `rugosa repair " + bowtie.string() + " -o FIXED.ply` can fix it\n");
+  r = run("repair \"" + bowtie.string() + "\" -o \"" + fixed.string() + "\"");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, bowtie.string() + ": repaired into " + fixed.string() +
+                       " (6 vertices, 2 faces; was 5 vertices, 2 faces)\n  vertices split where separate fans or "
+                       "sheets met: 1\n");
+  EXPECT_EQ(run("check \"" + fixed.string() + "\"").code, 0);
+  r = run("repair \"" + bowtie.string() + "\" -o \"" + fixed.string() + "\" --json");
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["split_vertices"], 1);
+  EXPECT_EQ(j["faces"], 2);
+  r = run("repair \"" + fixed.string() + "\" -o \"" + (dir_ / "again.ply").string() + "\"");
+  EXPECT_NE(r.out.find("nothing to repair"), std::string::npos) << r.out;
 }
 
 TEST_F(Cli, UsageErrorsExitTwo) {

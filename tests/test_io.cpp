@@ -151,16 +151,47 @@ TEST(OffReader, VariantsCommentsAndColours) {
   EXPECT_EQ(parse("3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", MeshFormat::Off).mesh.num_faces(), 1u);  // no keyword
 }
 
-TEST(OffReader, QuadsAreRejectedOrFanSplit) {
+// Twice the area of a triangle seen along +z, and whether it turns counter-clockwise.
+double signed_area_z(const MeshFile& f, const Triangle& t) {
+  const Vec3& a = f.mesh.positions[t[0]];
+  return (f.mesh.positions[t[1]] - a).cross(f.mesh.positions[t[2]] - a).z();
+}
+
+TEST(OffReader, PolygonsAreRejectedOrTriangulated) {
   const std::string quad = "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
   EXPECT_EQ(error_of(quad, MeshFormat::Off),
-            "mem: line 7: face has 4 vertices; rugosa needs triangles (--triangulate fan-splits convex polygons)");
+            "mem: line 7: face has 4 vertices; rugosa needs triangles (--triangulate splits polygons into triangles)");
   const MeshFile f = parse(quad, MeshFormat::Off, true);
   EXPECT_EQ(f.mesh.triangles, (std::vector<Triangle>{{0, 1, 2}, {0, 2, 3}}));
   EXPECT_EQ(f.polygons_split, 1u);
-  const std::string concave = "OFF\n4 1 0\n0 0 0\n2 0 0\n0.5 0.5 0\n0 2 0\n4 0 1 2 3\n";
-  EXPECT_EQ(error_of(concave, MeshFormat::Off, true),
-            "mem: line 7: polygon with 4 vertices is not convex; cannot fan-split it");
+  // A non-planar scan quad: along its shorter diagonal (1-3).
+  const MeshFile bent = parse("OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 1\n0 1 0\n4 0 1 2 3\n", MeshFormat::Off, true);
+  EXPECT_EQ(bent.mesh.triangles, (std::vector<Triangle>{{1, 2, 3}, {1, 3, 0}}));
+  // A dart whose shorter diagonal (1-3) lies outside it: along the other.
+  const MeshFile dart = parse("OFF\n4 1 0\n0 10 0\n-1 0 0\n0 0.5 0\n1 0 0\n4 0 1 2 3\n", MeshFormat::Off, true);
+  EXPECT_EQ(dart.mesh.triangles, (std::vector<Triangle>{{0, 1, 2}, {0, 2, 3}}));
+  // A concave pentagon between two triangles, by ear clipping: 3 triangles in its place, all turning its way,
+  // covering its area (16 - 6 = 10, twice that 20).
+  const MeshFile five = parse("OFF\n7 3 0\n0 0 0\n4 0 0\n4 4 0\n2 1 0\n0 4 0\n2 -1 0\n9 9 9\n"
+                              "3 0 5 1\n5 0 1 2 3 4\n3 6 6 6\n",
+                              MeshFormat::Off, true);
+  ASSERT_EQ(five.mesh.num_faces(), 5u);
+  EXPECT_EQ(five.mesh.triangles.front(), (Triangle{0, 5, 1}));
+  EXPECT_EQ(five.mesh.triangles.back(), (Triangle{6, 6, 6}));
+  double twice_area = 0;
+  for (int k = 1; k <= 3; ++k) {
+    EXPECT_GT(signed_area_z(five, five.mesh.triangles[k]), 0) << k;
+    twice_area += signed_area_z(five, five.mesh.triangles[k]);
+  }
+  EXPECT_DOUBLE_EQ(twice_area, 20.0);
+  // A hexagon whose sides cross cannot be triangulated.
+  EXPECT_EQ(error_of("OFF\n6 1 0\n0 0 0\n4 0 0\n4 2 0\n0 2 0\n0 4 0\n2 -2 0\n6 0 1 2 3 4 5\n", MeshFormat::Off, true),
+            "mem: line 9: polygon with 6 vertices is not simple (its sides cross); cannot triangulate it");
+  // A pentagram turns the same way at every corner, but is not simple either.
+  EXPECT_EQ(error_of("OFF\n5 1 0\n0 1 0\n0.951 0.309 0\n0.588 -0.809 0\n-0.588 -0.809 0\n-0.951 0.309 0\n"
+                     "5 0 2 4 1 3\n",
+                     MeshFormat::Off, true),
+            "mem: line 8: polygon with 5 vertices is not simple (its sides cross); cannot triangulate it");
 }
 
 TEST(OffReader, HugeHeaderFailsBeforeAllocating) {

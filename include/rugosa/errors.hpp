@@ -33,6 +33,20 @@ class MeshError : public Error {
   using Error::Error;
 };
 
+/// A mesh that is not a manifold triangle mesh: `what()` is "SOURCE: not a manifold triangle mesh: PROBLEM".
+/// `repairable()` tells whether repair() can fix it (non-manifold edges or vertices, degenerate or duplicate
+/// faces), as opposed to bad indices or coordinates.
+class NotManifold : public MeshError {
+ public:
+  NotManifold(std::string source, const std::string& problem, bool repairable);
+  const std::string& source() const noexcept { return source_; }
+  bool repairable() const noexcept { return repairable_; }
+
+ private:
+  std::string source_;
+  bool repairable_;
+};
+
 /// A mesh with no subdivision level where the operation needs one (it is not semi-regular); `what()` says why.
 class NotSemiRegular : public MeshError {
  public:

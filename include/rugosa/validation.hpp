@@ -32,6 +32,8 @@ struct ValidationReport {
     return out_of_range_indices == 0 && nonfinite_coordinates == 0 && degenerate_faces == 0 &&
            duplicate_faces == 0 && nonmanifold_edges == 0 && nonmanifold_vertices == 0;
   }
+  /// True when repair() can make the mesh manifold: its problems are in the faces, not in indices or coordinates.
+  bool repairable() const noexcept { return out_of_range_indices == 0 && nonfinite_coordinates == 0; }
 };
 
 /// Validates `mesh` in O(#V + #F). Never throws for a bad mesh: it reports. `first_index` is the number the
@@ -39,7 +41,7 @@ struct ValidationReport {
 /// that they count as the file does.
 ValidationReport validate(const TriangleMesh& mesh, Index first_index = 0);
 
-/// Throws MeshError naming `source` and the first problem unless `validate(mesh).manifold()`.
+/// Throws NotManifold naming `source` and the first problem unless `validate(mesh).manifold()`.
 /// Orientation, isolated vertices and zero-area faces are tolerated.
 void require_manifold(const TriangleMesh& mesh, const std::string& source, Index first_index = 0);
 

@@ -21,7 +21,7 @@ namespace rugosa {
 namespace io_detail {
 
 std::string non_triangle_message(std::size_t n) {
-  return fmt::format("face has {} vertices; rugosa needs triangles (--triangulate fan-splits convex polygons)", n);
+  return fmt::format("face has {} vertices; rugosa needs triangles (--triangulate splits polygons into triangles)", n);
 }
 
 void check_count_fits(std::uint64_t count, std::uint64_t min_bytes, std::uint64_t available, const char* what,
@@ -42,25 +42,117 @@ void FaceSink::add_polygon(const Index* ids, std::size_t n, std::string location
     if (n < 3) throw InputError("", location, fmt::format("face has {} vertices, fewer than 3", n));
     throw InputError("", location, non_triangle_message(n));
   }
-  polygons_.push_back({polygon_ids_.size(), n, std::move(location)});
+  // Its n - 2 triangles are made in finish(), once every vertex position is known; their places are kept.
+  polygons_.push_back({polygon_ids_.size(), n, mesh_.triangles.size(), std::move(location)});
   polygon_ids_.insert(polygon_ids_.end(), ids, ids + n);
-  for (std::size_t i = 1; i + 1 < n; ++i) mesh_.triangles.push_back({ids[0], ids[i], ids[i + 1]});
+  mesh_.triangles.resize(mesh_.triangles.size() + n - 2);
 }
 
+namespace {
+
+// Twice the signed area of the corner (a, b, c) seen along `normal`.
+double turn(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& normal) {
+  return (b - a).cross(c - b).dot(normal);
+}
+
+bool inside_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& normal) {
+  return turn(a, b, p, normal) >= 0 && turn(b, c, p, normal) >= 0 && turn(c, a, p, normal) >= 0;
+}
+
+// Whether two sides of the polygon, seen along `normal`, cross (sides that share a corner are not compared).
+bool sides_cross(const Index* ids, std::size_t n, const std::vector<Vec3>& x, const Vec3& normal) {
+  // Coordinates in the plane across the normal's largest component.
+  int drop = 0;
+  normal.cwiseAbs().maxCoeff(&drop);
+  const int u = (drop + 1) % 3, v = (drop + 2) % 3;
+  auto orient = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
+    const double d = (b[u] - a[u]) * (c[v] - a[v]) - (b[v] - a[v]) * (c[u] - a[u]);
+    return (d > 0) - (d < 0);
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;
+      const Vec3 &a = x[ids[i]], &b = x[ids[(i + 1) % n]], &c = x[ids[j]], &d = x[ids[(j + 1) % n]];
+      if (orient(a, b, c) * orient(a, b, d) < 0 && orient(c, d, a) * orient(c, d, b) < 0) return true;
+    }
+  return false;
+}
+
+// Ear clipping of a simple polygon seen along its Newell normal: n - 2 triangles written to `out`, or false when
+// the polygon is not simple (no ear left). O(n^2): callers bound n.
+bool clip_ears(const Index* ids, std::size_t n, const std::vector<Vec3>& x, const Vec3& normal, Triangle* out) {
+  std::vector<Index> ring(ids, ids + n);
+  std::size_t made = 0;
+  // Strict ears first; a corner that is flat (collinear points) is taken only when no strict ear is left.
+  while (ring.size() > 3) {
+    const std::size_t m = ring.size();
+    std::size_t ear = m;
+    for (int pass = 0; pass < 2 && ear == m; ++pass)
+      for (std::size_t i = 0; i < m && ear == m; ++i) {
+        const Vec3& a = x[ring[(i + m - 1) % m]];
+        const Vec3& b = x[ring[i]];
+        const Vec3& c = x[ring[(i + 1) % m]];
+        const double t = turn(a, b, c, normal);
+        if (pass == 0 ? !(t > 0) : t < 0) continue;
+        bool empty = true;
+        for (std::size_t k = 0; k < m && empty; ++k) {
+          if (k == i || k == (i + 1) % m || k == (i + m - 1) % m) continue;
+          const Vec3& p = x[ring[k]];
+          if (p != a && p != b && p != c && inside_triangle(p, a, b, c, normal)) empty = false;
+        }
+        if (empty) ear = i;
+      }
+    if (ear == m) return false;
+    out[made++] = {ring[(ear + m - 1) % m], ring[ear], ring[(ear + 1) % m]};
+    ring.erase(ring.begin() + static_cast<std::ptrdiff_t>(ear));
+  }
+  out[made] = {ring[0], ring[1], ring[2]};
+  return true;
+}
+
+}  // namespace
+
 std::size_t FaceSink::finish(const std::string& name) {
+  // Ear clipping costs n^2 per polygon: a polygon larger than this is split only if it is convex (a fan).
+  constexpr std::size_t kMaxClipped = 4096;
+  const auto& x = mesh_.positions;
   for (const Polygon& poly : polygons_) {
     const Index* ids = polygon_ids_.data() + poly.first;
-    const auto& x = mesh_.positions;
+    Triangle* out = mesh_.triangles.data() + poly.first_triangle;
+    const std::size_t n = poly.count;
     Vec3 normal = Vec3::Zero();  // Newell's normal
-    for (std::size_t i = 0; i < poly.count; ++i) normal += x[ids[i]].cross(x[ids[(i + 1) % poly.count]]);
-    for (std::size_t i = 0; i < poly.count; ++i) {
-      const Vec3& a = x[ids[i]];
-      const Vec3& b = x[ids[(i + 1) % poly.count]];
-      const Vec3& c = x[ids[(i + 2) % poly.count]];
-      if ((b - a).cross(c - b).dot(normal) < -1e-12 * normal.squaredNorm())
-        throw InputError(name, poly.location,
-                         fmt::format("polygon with {} vertices is not convex; cannot fan-split it", poly.count));
+    for (std::size_t i = 0; i < n; ++i) normal += x[ids[i]].cross(x[ids[(i + 1) % n]]);
+    if (n == 4) {
+      // A quad (planar or not, as scans have them) along its shorter diagonal, unless that diagonal lies outside
+      // (a dart): then along the other.
+      const bool first = (x[ids[0]] - x[ids[2]]).squaredNorm() <= (x[ids[1]] - x[ids[3]]).squaredNorm();
+      auto corner = [&](int k) { return turn(x[ids[(k + 3) % 4]], x[ids[k % 4]], x[ids[(k + 1) % 4]], normal); };
+      // Diagonal d (0: 0-2, 1: 1-3) makes triangles (d, d+1, d+2) and (d, d+2, d+3): both turn the quad's way when
+      // the corners at d+1 and d+3 do.
+      auto valid = [&](int d) { return corner(d + 1) >= 0 && corner(d + 3) >= 0; };
+      const int shorter = first ? 0 : 1;
+      const int d = valid(shorter) || !valid(1 - shorter) ? shorter : 1 - shorter;
+      out[0] = {ids[d], ids[d + 1], ids[(d + 2) & 3]};
+      out[1] = {ids[d], ids[(d + 2) & 3], ids[(d + 3) & 3]};
+      continue;
     }
+    if (n <= kMaxClipped && sides_cross(ids, n, x, normal))
+      throw InputError(name, poly.location,
+                       fmt::format("polygon with {} vertices is not simple (its sides cross); cannot triangulate it", n));
+    bool convex = true;
+    for (std::size_t i = 0; i < n && convex; ++i)
+      convex = turn(x[ids[i]], x[ids[(i + 1) % n]], x[ids[(i + 2) % n]], normal) >= -1e-12 * normal.squaredNorm();
+    if (convex) {
+      for (std::size_t i = 1; i + 1 < n; ++i) out[i - 1] = {ids[0], ids[i], ids[i + 1]};
+      continue;
+    }
+    if (n > kMaxClipped)
+      throw InputError(name, poly.location,
+                       fmt::format("polygon with {} vertices is not convex, and too large to triangulate (at most {})",
+                                   n, kMaxClipped));
+    if (!clip_ears(ids, n, x, normal, out))
+      throw InputError(name, poly.location,
+                       fmt::format("polygon with {} vertices is not simple (its sides cross); cannot triangulate it", n));
   }
   return polygons_.size();
 }

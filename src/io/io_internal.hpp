@@ -138,7 +138,8 @@ class TextCursor {
   const std::string& name_;
 };
 
-// Collects faces. Triangles go straight to the mesh; larger polygons are fan-split at the end when allowed.
+// Collects faces. Triangles go straight to the mesh; larger polygons are triangulated at the end when allowed (quads
+// along the shorter diagonal, convex polygons as fans, others by ear clipping), in the places they were read at.
 class FaceSink {
  public:
   FaceSink(TriangleMesh& mesh, bool triangulate) : mesh_(mesh), triangulate_(triangulate) {}
@@ -146,17 +147,18 @@ class FaceSink {
   void add_triangle(Index a, Index b, Index c) { mesh_.triangles.push_back({a, b, c}); }
   // Any polygon; `location` names it in messages (only computed by callers for non-triangles).
   void add_polygon(const Index* ids, std::size_t n, std::string location);
-  // Checks that every split polygon was convex (vertex positions must be complete). Returns the number split.
+  // Triangulates the polygons (vertex positions must be complete). Returns their number.
+  // \throw InputError for a polygon that is not simple.
   std::size_t finish(const std::string& name);
 
  private:
   struct Polygon {
-    std::size_t first, count;
+    std::size_t first, count, first_triangle;
     std::string location;
   };
   TriangleMesh& mesh_;
   bool triangulate_;
-  std::vector<Index> polygon_ids_;  // vertex ids of the split polygons, checked for convexity in finish()
+  std::vector<Index> polygon_ids_;  // vertex ids of the polygons, triangulated in finish()
   std::vector<Polygon> polygons_;
 };
 
