@@ -60,7 +60,8 @@ struct RoughnessSettings {
   std::string predict = "midpoint", update = "none";
   double stretch = 5.0, radius = 3.0;
   bool snapshots = false, overwrite = false, triangulate = false;
-  std::vector<double> view = {35, 17};
+  std::vector<double> view = kDefaultView;
+  std::string up = "+Y";
 };
 
 void run_roughness(const RoughnessSettings& s) {
@@ -146,8 +147,8 @@ void run_roughness(const RoughnessSettings& s) {
       }
       write_mesh(ldir / "roughness.ply", lr.mesh, a);
       if (s.snapshots)
-        write_png(ldir / "roughness.png",
-                  render(lr.mesh, {}, a.vertex_colors, {.yaw = s.view[0] * M_PI / 180, .pitch = s.view[1] * M_PI / 180}));
+        write_png(ldir / fmt::format("snapshot-{}.png", measure_name(color)),
+                  render(lr.mesh, {}, a.vertex_colors, snapshot_view(file.mesh, s.up, s.view)));
       write_file_atomic(ldir / "distributions.csv", csv);
       write_file_atomic(ldir / "distributions.svg", svg_plot(j, plots));
       out_levels.push_back({{"level", j},
@@ -185,8 +186,9 @@ void add_roughness_command(CLI::App& app) {
   cmd->add_option("--curvature-radius", s->radius, "Curvature ball radius in mean edge lengths (0: 1-ring)")
       ->default_val(3.0)
       ->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--snapshots", s->snapshots, "Also write level<j>/roughness.png (coloured by --color)");
-  cmd->add_option("--view", s->view, "Snapshot view: yaw,pitch in degrees")->delimiter(',')->expected(2);
+  cmd->add_flag("--snapshots", s->snapshots,
+                "Also write level<j>/snapshot-<measure>.png, the --color measure (named as segment names them)");
+  add_view_options(cmd, s->up, s->view);
   cmd->callback([s] { run_roughness(*s); });
 }
 

@@ -33,12 +33,13 @@ struct SegmentSettings {
   int clusters = 2, regions = 10, color_level = -1;
   std::uint64_t seed = 1;
   double threshold = -1;
-  bool auto_threshold = false, snapshots = false, report = false, remesh = false, overwrite = false, triangulate = false;
+  bool auto_threshold = false, snapshots = false, report = false, remesh = false, overwrite = false, triangulate = false,
+       force_remesh = false;
   int remesh_levels = 4;
   std::size_t base_faces = 0;
   std::size_t max_faces = RemeshOptions{}.max_faces;
   std::string up = "+Y";  // of the report's viewer
-  std::vector<double> view = {35, 17};  // yaw, pitch in degrees
+  std::vector<double> view = kDefaultView;  // yaw, pitch[, roll] in degrees
 };
 
 // One picture per view of a level: regions, K-means classes (blue = smoothest), and every kept measure.
@@ -59,6 +60,15 @@ void write_level_snapshots(const std::filesystem::path& ldir, const LevelSegment
   }
 }
 
+// "smooth" and "rough" for two classes; "smoothest", "rough 1"... "roughest" for more.
+std::string class_name(int c, int K) {
+  if (K <= 1) return "all";
+  if (K == 2) return c == 0 ? "smooth" : "rough";
+  if (c == 0) return "smoothest";
+  if (c == K - 1) return "roughest";
+  return fmt::format("class {} of {}", c, K);
+}
+
 void run_segment(const SegmentSettings& s) {
   if (s.threshold >= 0 && s.auto_threshold)
     throw InvalidArgument("--threshold and --auto-threshold: give one threshold, not both");
@@ -70,7 +80,17 @@ void run_segment(const SegmentSettings& s) {
   // Without, segment() checks that the mesh is manifold, on the half-edges its hierarchy recovery builds.
   std::optional<RemeshResult> remeshed;
   double seconds_remesh = 0;
-  if (s.remesh) {
+  bool remesh = s.remesh || s.force_remesh;
+  if (s.remesh && !s.force_remesh && validate(file.mesh).manifold()) {
+    // A mesh that already has levels is segmented as it is: remeshing would only blur it.
+    const SubdivisionHierarchy h = recover_hierarchy(file.mesh, {.check_manifold = false});
+    if (h.depth() > 0) {
+      std::fprintf(stderr, "rugosa: %s is already semi-regular (%d subdivision levels): segmenting it as it is "
+                           "(--force-remesh remeshes it anyway)\n", s.mesh.c_str(), h.depth());
+      remesh = false;
+    }
+  }
+  if (remesh) {
     const auto t0 = std::chrono::steady_clock::now();
     remeshed = remesh_with_progress(
         file, s.mesh, {.levels = s.remesh_levels, .base_faces = s.base_faces, .max_faces = s.max_faces});
@@ -126,9 +146,10 @@ void run_segment(const SegmentSettings& s) {
     const auto write_start = std::chrono::steady_clock::now();
     nlohmann::ordered_json summary;
     summary["input"] = s.mesh;
-    summary["faces"] = mesh.num_faces();
+    summary["faces"] = mesh.num_faces();  // of the mesh segmented: the input, or its remeshed copy
     if (remeshed) {
       summary["original_faces"] = file.mesh.num_faces();
+      summary["remeshed_faces"] = mesh.num_faces();
       summary["remesh"] = remesh_json;
       write_mesh(tmp / "remeshed.ply", mesh);
     }
@@ -141,7 +162,8 @@ void run_segment(const SegmentSettings& s) {
                              {"color_level", color_level}};
     summary["seconds"] = {{"read", seconds_read}, {"hierarchy", seg.seconds_hierarchy}, {"analysis", seg.seconds_analysis}};
     if (remeshed) summary["seconds"]["remesh"] = seconds_remesh;
-    const RenderOptions view{.yaw = s.view[0] * M_PI / 180, .pitch = s.view[1] * M_PI / 180};
+    // One camera for every picture of the run: the front of the mesh segmented.
+    const RenderOptions view = snapshot_view(mesh, s.up, s.view);
     // The input coloured by one level (the largest file), written on a second thread beside the levels' files.
     auto write_input_coloured = [&] {
       const LevelSegmentation& L =
@@ -152,8 +174,10 @@ void run_segment(const SegmentSettings& s) {
       in.face_colors.reserve(on_input.size());
       for (int r : on_input) in.face_colors.push_back(colors[r]);
       in.face_integers.push_back({"label", std::move(on_input)});
-      write_mesh(tmp / "input-segmented.ply", mesh, in);
-      if (s.snapshots) write_png(tmp / "input-segmented.png", render(mesh, in.face_colors, {}, view));
+      // With --remesh the mesh segmented is the remeshed copy; "input" is the user's file otherwise.
+      const std::string coloured = remeshed ? "remeshed-segmented" : "input-segmented";
+      write_mesh(tmp / (coloured + ".ply"), mesh, in);
+      if (s.snapshots) write_png(tmp / (coloured + ".png"), render(mesh, in.face_colors, {}, view));
       if (remeshed) {
         // Each original face takes the label of the remeshed surface nearest to its centroid.
         const std::vector<int> back = transfer_face_labels(mesh, in.face_integers[0].values, file.mesh);
@@ -195,20 +219,32 @@ void run_segment(const SegmentSettings& s) {
       write_mesh(ldir / "mesh.ply", L.mesh, a);
       if (s.snapshots) write_level_snapshots(ldir, L, a, view);
       write_labels(ldir / "labels.seg", labels);
-      write_labels(ldir / "labels-on-input.seg", labels_on_input(seg, L));
-      // Per region: faces, area, mean roughness (the mean of the first feature over its faces' vertices).
-      const int R = L.merged.regions.count;
-      std::vector<std::size_t> faces(R, 0);
+      write_labels(ldir / (remeshed ? "labels-on-remeshed.seg" : "labels-on-input.seg"), labels_on_input(seg, L));
+      // Per region: faces, area, mean roughness (the mean of the first feature over its faces' vertices) and its
+      // K-means class (the class most of its faces' corners are in; 0 = smoothest).
+      const int R = L.merged.regions.count, K = std::max(1, L.clustering.count);
+      std::vector<std::size_t> faces(R, 0), votes(std::size_t(R) * K, 0);
       std::vector<double> area(R, 0.0), rough(R, 0.0);
       for (Index f = 0; f < L.mesh.num_faces(); ++f) {
         const int r = L.merged.regions.face_region[f];
         ++faces[r];
         area[r] += face_area(L.mesh, f);
-        for (Index v : L.mesh.triangles[f]) rough[r] += L.features.row(v)[0] / 3.0;
+        for (Index v : L.mesh.triangles[f]) {
+          rough[r] += L.features.row(v)[0] / 3.0;
+          ++votes[std::size_t(r) * K + std::clamp(L.clustering.label[v], 0, K - 1)];
+        }
       }
       nlohmann::ordered_json regions = nlohmann::ordered_json::array();
-      for (int r = 0; r < R; ++r)
-        regions.push_back({{"label", r}, {"faces", faces[r]}, {"area", area[r]}, {"mean_roughness", rough[r] / faces[r]}});
+      for (int r = 0; r < R; ++r) {
+        const auto first = votes.begin() + std::ptrdiff_t(r) * K;
+        const int cls = static_cast<int>(std::max_element(first, first + K) - first);
+        regions.push_back({{"label", r},
+                           {"faces", faces[r]},
+                           {"area", area[r]},
+                           {"mean_roughness", rough[r] / faces[r]},
+                           {"class", cls},
+                           {"roughness_class", class_name(cls, K)}});
+      }
       levels.push_back({{"level", L.level},
                         {"faces", L.mesh.num_faces()},
                         {"clusters", L.clustering.count},
@@ -236,13 +272,18 @@ void run_segment(const SegmentSettings& s) {
     write_file_atomic(tmp / "summary.json", summary.dump(2) + "\n");
     if (s.report) write_report(tmp, {.up = s.up});
   });
-  fmt::print("{}: {} segmented into {}; input coloured by level {} in {}/input-segmented.ply\n", s.mesh,
-             count_of(seg.levels.size(), "level"), s.dir, color_level, s.dir);
+  if (remeshed)
+    fmt::print("{}: {} of its remeshing segmented into {}; the original coloured by level {} in "
+               "{}/original-segmented.ply\n",
+               s.mesh, count_of(seg.levels.size(), "level"), s.dir, color_level, s.dir);
+  else
+    fmt::print("{}: {} segmented into {}; input coloured by level {} in {}/input-segmented.ply\n", s.mesh,
+               count_of(seg.levels.size(), "level"), s.dir, color_level, s.dir);
   if (s.report) fmt::print("  report: {}/report.html\n", s.dir);
   if (remeshed)
     fmt::print(
-        "  remeshed ({}) in {}/remeshed.ply; labels on the original's {} in {}/labels-on-original.seg "
-        "and original-segmented.ply\n{}",
+        "  remeshed ({}) in {}/remeshed.ply, coloured in remeshed-segmented.ply, labels per level in "
+        "level<j>/labels-on-remeshed.seg; labels on the original's {} in {}/labels-on-original.seg\n{}",
         count_of(mesh.num_faces(), "face"), s.dir, count_of(file.mesh.num_faces(), "face"), s.dir,
         remesh_report_text(remesh_json));
   for (const auto& L : seg.levels)
@@ -292,7 +333,9 @@ void add_segment_command(CLI::App& app) {
                 "snapshot-<measure>.png, and input-segmented.png");
   cmd->add_flag("--report", s->report, "Also write report.html: 3-D viewer, maps, histograms and tables (offline)");
   cmd->add_flag("--remesh", s->remesh,
-                "Segment a semi-regular remeshing (see rugosa remesh) and carry the labels back to this mesh");
+                "Segment a semi-regular remeshing (see rugosa remesh) and carry the labels back to this mesh (the "
+                "original); a mesh that is already semi-regular is segmented as it is");
+  cmd->add_flag("--force-remesh", s->force_remesh, "--remesh even a mesh that is already semi-regular");
   cmd->add_option("--remesh-levels", s->remesh_levels, "Levels of the remeshing")->default_val(4)->check(CLI::Range(1, 8));
   cmd->add_option("--base-faces", s->base_faces,
                   "Faces of the remeshing's base mesh (default: input faces / 16 within --max-faces, doubled "
@@ -300,8 +343,7 @@ void add_segment_command(CLI::App& app) {
   cmd->add_option("--max-faces", s->max_faces, "Most faces of the remeshing (see rugosa remesh --max-faces)")
       ->default_val(RemeshOptions{}.max_faces)
       ->check(CLI::Range(std::size_t{1}, kMaxRemeshFaces));
-  cmd->add_option("--up", s->up, "Up axis of the report's viewer (+Y +Z +X -Y -Z -X)")->default_val("+Y")->transform(up_axis);
-  cmd->add_option("--view", s->view, "Snapshot view: yaw,pitch in degrees")->delimiter(',')->expected(2);
+  add_view_options(cmd, s->up, s->view);
   cmd->callback([s] { run_segment(*s); });
 }
 

@@ -1,5 +1,7 @@
 #include "figures.hpp"
 
+#include "report.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -28,6 +30,30 @@ Histogram histogram(const std::vector<double>& v, bool unit_range) {
     ++h.counts[std::clamp(b, 0, kHistogramBins - 1)];
   }
   return h;
+}
+
+RenderOptions snapshot_view(const TriangleMesh& mesh, const std::string& up, const std::vector<double>& view) {
+  const double sign = up.size() == 2 && up[0] == '-' ? -1 : 1;
+  const int axis = up.size() == 2 && (up[1] == 'X' || up[1] == 'x') ? 0 : up.size() == 2 && (up[1] == 'Z' || up[1] == 'z') ? 2 : 1;
+  RenderOptions o;
+  o.up = Vec3::Zero();
+  o.up[axis] = sign;
+  o.front = front_of(mesh, o.up);
+  o.yaw = (view.size() > 0 ? view[0] : 0) * M_PI / 180;
+  o.pitch = (view.size() > 1 ? view[1] : 0) * M_PI / 180;
+  o.roll = (view.size() > 2 ? view[2] : 0) * M_PI / 180;
+  return o;
+}
+
+void add_view_options(CLI::App* cmd, std::string& up, std::vector<double>& view) {
+  cmd->add_option("--up", up, "The model's up axis (+Y +Z +X -Y -Z -X): snapshots show it upright from its front, "
+                              "and the report's viewer starts with it")
+      ->default_val("+Y")
+      ->transform(up_axis)
+      ->check(CLI::IsMember({"+Y", "+Z", "+X", "-Y", "-Z", "-X"}));
+  cmd->add_option("--view", view, "Snapshot view: yaw,pitch[,roll] in degrees from the front (default 20,10)")
+      ->delimiter(',')
+      ->expected(2, 3);
 }
 
 }  // namespace rugosa::cli

@@ -2,11 +2,24 @@
 // What the CLI's pictures share: the colour scale of roughness maps and value histograms.
 
 #include <rugosa/io.hpp>
+#include <rugosa/render.hpp>
 
+#include <CLI/CLI.hpp>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace rugosa::cli {
+
+/// The snapshots' camera: `mesh` upright along `up` ("+Y", "-X", ...), seen from its front (front_of()) turned by
+/// `view` = yaw, pitch[, roll] in degrees.
+RenderOptions snapshot_view(const TriangleMesh& mesh, const std::string& up, const std::vector<double>& view);
+
+/// --up and --view for the snapshots (and the report's first up axis), on `cmd`.
+void add_view_options(CLI::App* cmd, std::string& up, std::vector<double>& view);
+
+/// Default of --view: slightly from the right and above the front.
+inline const std::vector<double> kDefaultView = {20, 10};
 
 /// Bins of every histogram rugosa writes (CSV, SVG, the report).
 constexpr int kHistogramBins = 32;

@@ -194,16 +194,43 @@ std::filesystem::path write_report(const std::filesystem::path& dir, const Repor
                     {"title", fmt::format("level {} ({})", j, count_of(l.value("faces", 0u), "face"))},
                     {"level", j}}));
   }
-  const std::filesystem::path input = dir / "input-segmented.ply";
-  const std::size_t input_faces = summary.value("faces", std::size_t{0});
+  // The full-resolution meshes coloured by one level: the input; or, for a --remesh run, the remeshed copy and
+  // the user's original. Those over the size limit are named on the page instead.
   const int colored_by = summary.contains("parameters") ? summary["parameters"].value("color_level", -1) : -1;
-  if (std::filesystem::exists(input) && input_faces <= options.max_input_faces)
+  const bool remeshed = summary.contains("remesh");
+  struct Coloured {
+    const char* key;
+    const char* file;
+    std::size_t faces;
+  };
+  std::vector<Coloured> coloured;
+  if (remeshed) {
+    coloured.push_back({"remeshed", "remeshed-segmented.ply", summary.value("remeshed_faces", std::size_t{0})});
+    coloured.push_back({"original", "original-segmented.ply", summary.value("original_faces", std::size_t{0})});
+  } else {
+    coloured.push_back({"input", "input-segmented.ply", summary.value("faces", std::size_t{0})});
+  }
+  Json left_out = Json::array();
+  for (const Coloured& c : coloured) {
+    const std::filesystem::path path = dir / c.file;
+    if (!std::filesystem::exists(path, ec)) continue;
+    if (c.faces > options.max_input_faces) {
+      left_out.push_back({{"mesh", c.key}, {"faces", c.faces}, {"limit", options.max_input_faces}});
+      continue;
+    }
     entries.push_back(make_entry(
-        input, "input",
-        {{"key", "input"},
-         {"title", fmt::format("input ({}), by level {}", count_of(input_faces, "face"), colored_by)},
+        path, c.key,
+        {{"key", c.key},
+         {"title", fmt::format("{} ({}), by level {}", c.key, count_of(c.faces, "face"), colored_by)},
          {"level", -1},
          {"colored_by", colored_by}}));
+  }
+  summary["viewer"]["left_out"] = left_out;
+  // The front the snapshots take for this up axis, from the finest level (the viewer's Front button).
+  const int finest = summary["levels"].back().value("level", 0);
+  const Vec3 up = snapshot_view({}, options.up, {}).up;
+  const Vec3 front = front_of(read_mesh(dir / fmt::format("level{}", finest) / "mesh.ply").mesh, up);
+  summary["viewer"]["front"] = {front.x(), front.y(), front.z()};
 
   std::string data = "<script type=\"application/json\" id=\"rugosa-summary\">" + script_json(summary) + "</script>\n";
   Json metas = Json::array();

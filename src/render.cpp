@@ -10,16 +10,55 @@
 
 namespace rugosa {
 
+Vec3 front_for_up(const Vec3& up) {
+  if (up.z() != 0) return Vec3(0, -up.z(), 0);
+  const double sign = up.x() + up.y();
+  return Vec3(0, 0, sign);
+}
+
+Vec3 front_of(const TriangleMesh& mesh, const Vec3& up) {
+  int along = 0;
+  up.cwiseAbs().maxCoeff(&along);
+  const BoundingBox box = bounding_box(mesh);
+  if (mesh.num_faces() == 0 || !(box.diagonal() > 0)) return front_for_up(up);
+  const int a = (along + 1) % 3, b = (along + 2) % 3;
+  const Vec3 size = box.max - box.min, middle = 0.5 * (box.min + box.max);
+  Vec3 centroid = Vec3::Zero();
+  double area = 0;
+  for (Index f = 0; f < mesh.num_faces(); ++f) {
+    const Triangle& t = mesh.triangles[f];
+    const double w = face_area(mesh, f);
+    centroid += w * (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.0;
+    area += w;
+  }
+  Vec3 front = Vec3::Zero();
+  if (!(area > 0)) return front_for_up(up);
+  centroid /= area;
+  auto asymmetry = [&](int axis) { return size[axis] > 0 ? (centroid[axis] - middle[axis]) / size[axis] : 0.0; };
+  const int depth = std::abs(asymmetry(a)) >= std::abs(asymmetry(b)) ? a : b;
+  front[depth] = asymmetry(depth) < 0 ? -1 : 1;
+  return front;
+}
+
 Image render(const TriangleMesh& mesh, std::span<const Rgb> face_colors, std::span<const Rgb> vertex_colors,
              const RenderOptions& o) {
+  if (!(o.up.norm() > 0) || !(o.front.norm() > 0) || std::abs(o.up.normalized().dot(o.front.normalized())) > 1e-9)
+    throw InvalidArgument("render: up and front must be non-zero and orthogonal");
   if (!face_colors.empty() && face_colors.size() != mesh.num_faces())
     throw InvalidArgument("render: one face colour per face expected");
   if (!vertex_colors.empty() && vertex_colors.size() != mesh.num_vertices())
     throw InvalidArgument("render: one vertex colour per vertex expected");
   const int ss = std::max(1, o.supersample);
   const int W = o.width * ss, H = o.height * ss;
-  const Eigen::Matrix3d rot = (Eigen::AngleAxisd(o.pitch, Vec3::UnitX()) * Eigen::AngleAxisd(o.yaw, Vec3::UnitY()))
-                                  .toRotationMatrix();
+  // The model's frame (right, up, front) onto the picture's (x, y, z), then the turns.
+  Eigen::Matrix3d frame;
+  frame.row(0) = o.up.cross(o.front).normalized();
+  frame.row(1) = o.up.normalized();
+  frame.row(2) = o.front.normalized();
+  const Eigen::Matrix3d rot = (Eigen::AngleAxisd(o.roll, Vec3::UnitZ()) * Eigen::AngleAxisd(o.pitch, Vec3::UnitX()) *
+                               Eigen::AngleAxisd(o.yaw, Vec3::UnitY()))
+                                  .toRotationMatrix() *
+                              frame;
   const BoundingBox box = bounding_box(mesh);
   const Vec3 centre = 0.5 * (box.min + box.max);
   std::vector<Vec3> p(mesh.num_vertices());

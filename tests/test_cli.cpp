@@ -302,7 +302,7 @@ TEST_F(Cli, ACountOfOneIsSingular) {
   const CliResult r = run("segment \"" + triangle.string() + "\" --remesh --remesh-levels 1 -o \"" +
                           (dir_ / "out" / "s").string() + "\"");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find(": 1 level segmented into "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(": 1 level of its remeshing segmented into "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("labels on the original's 1 face in "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("  1 level over a base of 1 face: 6 vertices, 4 faces (rugosa info finds 1 level)\n"),
             std::string::npos)
@@ -1048,6 +1048,59 @@ TEST_F(Cli, QuadsAndNonManifoldMeshesHaveAWayIn) {
   EXPECT_EQ(j["faces"], 2);
   r = run("repair \"" + fixed.string() + "\" -o \"" + (dir_ / "again.ply").string() + "\"");
   EXPECT_NE(r.out.find("nothing to repair"), std::string::npos) << r.out;
+}
+
+// With --remesh, "original" is the user's file and "remeshed" its semi-regular copy, in files, JSON and the report.
+TEST_F(Cli, RemeshRunsNameTheOriginalAndTheRemeshedCopy) {
+  const fs::path tetra = tetrahedron_file(), out = dir_ / "seg";
+  CliResult r = run("segment \"" + tetra.string() + "\" --remesh --remesh-levels 3 --base-faces 4 -o \"" + out.string() +
+                    "\" --snapshots --report --regions 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* file : {"remeshed.ply", "remeshed-segmented.ply", "remeshed-segmented.png", "original-segmented.ply",
+                           "original-segmented.png", "labels-on-original.seg", "level2/labels-on-remeshed.seg",
+                           "level2/snapshot-log_norm.png", "report.html"})
+    EXPECT_TRUE(fs::exists(out / file)) << file;
+  for (const char* file : {"input-segmented.ply", "input-segmented.png", "level2/labels-on-input.seg"})
+    EXPECT_FALSE(fs::exists(out / file)) << file;
+  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(summary["original_faces"], 4);
+  EXPECT_EQ(summary["remeshed_faces"], 256);
+  EXPECT_TRUE(summary["parameters"]["threshold"].is_null());
+  for (const auto& region : summary["levels"][2]["region_list"]) {
+    const std::string c = region["roughness_class"];
+    EXPECT_TRUE(c == "rough" || c == "smooth") << c;
+  }
+  const std::string page = slurp(out / "report.html");
+  for (const char* id : {"rugosa-blob-original", "rugosa-blob-remeshed", "id=\"remesh-section\""})
+    EXPECT_NE(page.find(id), std::string::npos) << id;
+  // A mesh over the viewer's limit is named on the page.
+  ASSERT_EQ(run("report \"" + out.string() + "\" --max-input-faces 100").code, 0);
+  const std::string small = slurp(out / "report.html");
+  EXPECT_EQ(small.find("rugosa-blob-remeshed"), std::string::npos);
+  EXPECT_NE(small.find("\"left_out\":[{\"mesh\":\"remeshed\",\"faces\":256,\"limit\":100}]"), std::string::npos);
+
+  // A semi-regular mesh is not remeshed unless forced.
+  const fs::path sphere = dir_ / "sphere.ply";
+  ASSERT_EQ(run("example sphere --levels 2 -o \"" + sphere.string() + "\"").code, 0);
+  r = run("segment \"" + sphere.string() + "\" --remesh -o \"" + (dir_ / "s1").string() + "\"");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("is already semi-regular (2 subdivision levels): segmenting it as it is (--force-remesh "
+                       "remeshes it anyway)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "s1" / "input-segmented.ply"));
+  EXPECT_FALSE(fs::exists(dir_ / "s1" / "remeshed.ply"));
+  r = run("segment \"" + sphere.string() + "\" --force-remesh --remesh-levels 1 -o \"" + (dir_ / "s2").string() + "\"");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "s2" / "remeshed.ply"));
+
+  // Views: a roll is accepted, an unknown up axis is not.
+  EXPECT_EQ(run("segment \"" + sphere.string() + "\" -o \"" + (dir_ / "s3").string() +
+                "\" --snapshots --up z --view 10,20,30").code,
+            0);
+  EXPECT_EQ(run("roughness \"" + sphere.string() + "\" -o \"" + (dir_ / "r").string() + "\" --snapshots --up -x").code, 0);
+  EXPECT_TRUE(fs::exists(dir_ / "r" / "level1" / "snapshot-log_norm.png"));
+  EXPECT_EQ(run("segment \"" + sphere.string() + "\" -o \"" + (dir_ / "s4").string() + "\" --up w").code, 2);
 }
 
 TEST_F(Cli, UsageErrorsExitTwo) {

@@ -1,6 +1,7 @@
 // The viewer of rugosa's HTML report. The page carries its data (written by `rugosa report`):
 //   #rugosa-summary  the segment run's summary.json
-//   #rugosa-meshes   one entry per mesh (the analysis levels, then the input), with its sizes, region palette,
+//   #rugosa-meshes   one entry per mesh (the analysis levels, then the input; or, after --remesh, the remeshed
+//                    copy and the user's original), with its sizes, region palette,
 //                    measures (name, min, max, histogram) and the id of its binary blob
 //   #rugosa-blob-*   base64 of: float32 positions[3V] | uint32 triangles[3F] | uint32 labels[F] |
 //                    float32 measure values[V] per measure | uint8 classes[V] (when the entry has classes)
@@ -142,7 +143,14 @@ class Report {
 
   setupControls() {
     const s = this.summary;
-    $('subtitle').textContent = `${s.input} · ${s.faces.toLocaleString()} faces · ${s.subdivision_levels} subdivision levels · ${this.entries.filter((e) => e.level >= 0).length} analysis levels segmented`;
+    const levels = `${s.subdivision_levels} subdivision levels · ${this.entries.filter((e) => e.level >= 0).length} analysis levels segmented`;
+    const hd = s.remesh?.hausdorff_percent_of_diagonal;
+    $('subtitle').textContent = s.remesh
+      ? `${s.input} · ${(s.original_faces ?? 0).toLocaleString()} faces · remeshed into ${(s.remeshed_faces ?? s.faces).toLocaleString()} faces (Hausdorff ${fmt(hd?.max)}% of the diagonal) · ${levels}`
+      : `${s.input} · ${s.faces.toLocaleString()} faces · ${levels}`;
+    const out = (s.viewer?.left_out || []).map((m) => `The ${m.mesh} mesh (${m.faces.toLocaleString()} faces) is not in the viewer: it has more faces than the limit of ${m.limit.toLocaleString()} (rugosa report --max-input-faces).`);
+    $('left-out').textContent = out.join(' ');
+    $('left-out').hidden = !out.length;
     const level = $('level');
     this.entries.forEach((e, i) => level.add(new Option(e.title, String(i))));
     level.addEventListener('change', () => this.select(+level.value, $('view').value));
@@ -194,7 +202,11 @@ class Report {
     const sign = v[0] === '-' ? -1 : 1;
     const axis = { X: 0, Y: 1, Z: 2 }[v[1]];
     const up = new THREE.Vector3().setComponent(axis, sign);
-    const front = new THREE.Vector3().setComponent(axis === 2 ? 1 : 2, axis === 2 ? -sign : sign);
+    // The front rugosa found for the up axis the page was written with (as its snapshots take it), else a fixed one.
+    const given = this.summary.viewer?.front;
+    const front = given && v === (this.summary.viewer?.up || '').toUpperCase()
+      ? new THREE.Vector3(...given)
+      : new THREE.Vector3().setComponent(axis === 2 ? 1 : 2, axis === 2 ? -sign : sign);
     return { up, front, right: new THREE.Vector3().crossVectors(up, front) };
   }
 
@@ -307,9 +319,11 @@ class Report {
 
   fillRegions(entry) {
     const l = this.levelSummary(entry);
-    $('regions-title').textContent = entry.level >= 0 ? `Regions of level ${entry.level}` : `Regions (input coloured by level ${entry.colored_by})`;
-    const rows = (l?.region_list || []).map((r) => `<tr><td><span class="swatch" style="background:rgb(${entry.palette[r.label].join(',')})"></span>${r.label}</td><td class="num">${r.faces.toLocaleString()}</td><td class="num">${fmt(r.area)}</td><td class="num">${fmt(r.mean_roughness)}</td></tr>`);
-    $('regions').innerHTML = `<thead><tr><th>region</th><th class="num">faces</th><th class="num">area</th><th class="num">mean roughness</th></tr></thead><tbody>${rows.join('')}</tbody>`;
+    $('regions-title').textContent = entry.level >= 0 ? `Regions of level ${entry.level}` : `Regions (${entry.key} coloured by level ${entry.colored_by})`;
+    const rows = (l?.region_list || []).map((r) => `<tr><td><span class="swatch" style="background:rgb(${entry.palette[r.label].join(',')})"></span>${r.label}</td><td>${esc(r.roughness_class ?? '')}</td><td class="num">${r.faces.toLocaleString()}</td><td class="num">${fmt(r.area)}</td><td class="num">${fmt(r.mean_roughness)}</td></tr>`);
+    const feature = (this.summary.parameters?.features || [])[0] || 'the first feature';
+    $('regions').innerHTML = `<thead><tr><th>region</th><th title="The K-means class most of the region's vertices are in">class</th><th class="num">faces</th><th class="num">area</th><th class="num" title="Mean over the region's vertices of ${esc(feature)}, normalised to [0, 1] on this level">mean roughness</th></tr></thead><tbody>${rows.join('')}</tbody>`;
+    $('regions-note').textContent = `Class: the K-means class most of the region's vertices are in (rough or smooth for two classes). Mean roughness: the region's mean of ${feature}, normalised to [0, 1] on this level, so it compares regions of one level, not meshes.`;
   }
 
   highlightLevel(entry) {
@@ -319,7 +333,23 @@ class Report {
   fillTables() {
     const s = this.summary;
     const params = Object.entries(s.parameters || {}).map(([k, v]) => `<tr><th>${esc(k)}</th><td>${esc(Array.isArray(v) ? v.join(', ') : v === null ? 'none' : v)}</td></tr>`);
-    params.unshift(`<tr><th>input</th><td>${esc(s.input)}</td></tr>`, `<tr><th>input faces</th><td>${s.faces.toLocaleString()}</td></tr>`);
+    if (s.remesh) params.unshift(`<tr><th>original</th><td>${esc(s.input)}</td></tr>`, `<tr><th>original faces</th><td>${(s.original_faces ?? 0).toLocaleString()}</td></tr>`, `<tr><th>remeshed faces</th><td>${(s.remeshed_faces ?? s.faces).toLocaleString()}</td></tr>`);
+    else params.unshift(`<tr><th>input</th><td>${esc(s.input)}</td></tr>`, `<tr><th>input faces</th><td>${s.faces.toLocaleString()}</td></tr>`);
+    if (s.remesh) {
+      const r = s.remesh, hd = r.hausdorff_percent_of_diagonal || {}, t = r.topology || {};
+      const topo = (x) => (x ? `genus ${x.genus}, ${x.components} components, ${x.boundary_loops} boundary loops` : '');
+      const rows = [
+        ['levels', `${r.levels} (rugosa info finds ${r.recovered_levels})`],
+        ['base', `${r.base?.faces?.toLocaleString()} faces, ${r.base?.attempts} attempts`],
+        ['output', `${r.output?.vertices?.toLocaleString()} vertices, ${r.output?.faces?.toLocaleString()} faces`],
+        ['Hausdorff distance', `max ${fmt(hd.max)}%, RMS ${fmt(hd.rms)}% of the bounding-box diagonal (original to remeshed ${fmt(hd.input_to_output_max)}%, remeshed to original ${fmt(hd.output_to_input_max)}%)`],
+        ['flipped faces', r.flipped_faces], ['degenerate faces', r.degenerate_faces],
+        ['topology', `${topo(t.output)} (original: ${topo(t.input)})`],
+        ['seconds', fmt(s.seconds?.remesh)],
+      ];
+      $('remesh').innerHTML = `<tbody>${rows.map(([k, v]) => `<tr><th>${esc(k)}</th><td>${esc(v)}</td></tr>`).join('')}</tbody>`;
+      $('remesh-section').hidden = false;
+    }
     const secs = s.seconds || {};
     params.push(`<tr><th>seconds</th><td>${Object.entries(secs).map(([k, v]) => `${esc(k)} ${fmt(v)}`).join(' · ')}</td></tr>`);
     $('parameters').innerHTML = `<tbody>${params.join('')}</tbody>`;
