@@ -31,6 +31,7 @@ struct SegmentSettings {
   std::vector<std::string> features = {"log_norm", "angle_half"};
   std::vector<double> weights;
   int clusters = 2, regions = 10, color_level = -1;
+  double min_region_area = MergeOptions{}.min_area_fraction;
   std::uint64_t seed = 1;
   double threshold = -1;
   bool auto_threshold = false, snapshots = false, report = false, remesh = false, overwrite = false, triangulate = false,
@@ -108,6 +109,7 @@ void run_segment(const SegmentSettings& s) {
   o.merge.target_regions = s.regions;
   o.merge.threshold = s.threshold;
   o.merge.automatic_threshold = s.auto_threshold;
+  o.merge.min_area_fraction = s.min_region_area;
   o.merge_descriptor = parse_merge_descriptor(s.merge_descriptor);
   if (s.level != "all") {
     try {
@@ -253,9 +255,12 @@ void run_segment(const SegmentSettings& s) {
                         {"threshold_used", L.merged.threshold_used >= 0 ? nlohmann::ordered_json(L.merged.threshold_used)
                                                                          : nlohmann::ordered_json()},
                         // What ended the merging: the region count, the threshold, or no two regions left to join.
-                        {"merging_stopped_by", R <= std::max(s.regions, 1)       ? "regions"
+                        {"merging_stopped_by", L.merged.below_target > 0          ? "min_region_area"
+                                               : R <= std::max(s.regions, 1)       ? "regions"
                                                : L.merged.threshold_used >= 0 ? "threshold"
                                                                               : "adjacency"},
+                        {"regions_asked", s.regions},
+                        {"small_regions_merged", L.merged.small_merges},
                         {"seconds", {{"features", L.seconds_features}, {"kmeans", L.seconds_kmeans},
                                      {"growing", L.seconds_growing}, {"merging", L.seconds_merging}}},
                         {"region_list", regions}});
@@ -287,8 +292,12 @@ void run_segment(const SegmentSettings& s) {
         count_of(mesh.num_faces(), "face"), s.dir, count_of(file.mesh.num_faces(), "face"), s.dir,
         remesh_report_text(remesh_json));
   for (const auto& L : seg.levels)
-    fmt::print("  level {}: {}, {}, {}\n", L.level, count_of(L.mesh.num_faces(), "face"),
-               count_of(L.clustering.count, "cluster"), count_of(L.merged.regions.count, "region"));
+    fmt::print("  level {}: {}, {}, {}{}\n", L.level, count_of(L.mesh.num_faces(), "face"),
+               count_of(L.clustering.count, "cluster"), count_of(L.merged.regions.count, "region"),
+               L.merged.below_target > 0
+                   ? fmt::format(" ({} asked: the others were under {:g}% of the area, --min-region-area)", s.regions,
+                                 100 * s.min_region_area)
+                   : "");
 }
 
 }  // namespace
@@ -300,6 +309,11 @@ void add_segment_command(CLI::App& app) {
   cmd->add_option("-o,--output", s->dir, "Output folder")->required();
   add_overwrite_flag(cmd, s->overwrite);
   add_triangulate_flag(cmd, s->triangulate);
+  cmd->add_option("--min-region-area", s->min_region_area,
+                  "Regions under this fraction of the surface merge into their closest neighbour first, even below "
+                  "--regions (0: none)")
+      ->default_val(MergeOptions{}.min_area_fraction)
+      ->check(CLI::Range(0.0, 0.5));
   cmd->add_option("--clusters", s->clusters, "K of K-means")->default_val(2)->check(CLI::Range(1, 64));
   cmd->add_option("--regions", s->regions, "Target number of regions after merging")->default_val(10)->check(CLI::Range(1, 1 << 30));
   cmd->add_option("--level", s->level, "Analysis level to segment (0 = base) or all")->default_val("all");

@@ -395,18 +395,25 @@ MergeResult merge_regions(const TriangleMesh& mesh, const MeshTopology& topo, co
     border[b][a] += len;
   }
   const double a_min = options.min_area_fraction * total_area;
+  auto small = [&](int i, int j) { return std::min(area[i], area[j]) < a_min; };
   auto dist = [&](int i, int j) {
     double d = distance2(c[i], c[j]) + 1e-10;  // squared: similar regions merge well before dissimilar ones
     d *= std::min(perimeter[i], perimeter[j]) / border[i].at(j);
-    if (std::min(area[i], area[j]) < a_min) d *= 1e-5;
+    if (!options.small_regions_first && small(i, j)) d *= 1e-5;
     return d;
   };
+  // Pairs with a region under the minimum area come first (tier 0), whatever their D_ij: a speck of another class
+  // is not left beside one region that swallowed the rest.
   struct Entry {
     double d;
     int i, j;
     std::uint32_t vi, vj;
-    bool operator>(const Entry& o) const { return d != o.d ? d > o.d : (i != o.i ? i > o.i : j > o.j); }
+    int tier = 1;
+    bool operator>(const Entry& o) const {
+      return tier != o.tier ? tier > o.tier : d != o.d ? d > o.d : (i != o.i ? i > o.i : j > o.j);
+    }
   };
+  auto tier_of = [&](int i, int j) { return options.small_regions_first && small(i, j) ? 0 : 1; };
   std::vector<std::uint32_t> version(n, 0);
   std::vector<bool> alive(n, true);
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
@@ -416,7 +423,7 @@ MergeResult merge_regions(const TriangleMesh& mesh, const MeshTopology& topo, co
       if (i < j) {
         const double d = dist(i, j);
         initial.push_back(d);
-        heap.push({d, i, j, 0, 0});
+        heap.push({d, i, j, 0, 0, tier_of(i, j)});
       }
   MergeResult out;
   double threshold = options.threshold;
@@ -433,11 +440,17 @@ MergeResult merge_regions(const TriangleMesh& mesh, const MeshTopology& topo, co
   int count = n;
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
-  while (count > std::max(options.target_regions, 1) && !heap.empty()) {
+  while (!heap.empty()) {
     const Entry top = heap.top();
     heap.pop();
     if (!alive[top.i] || !alive[top.j] || version[top.i] != top.vi || version[top.j] != top.vj) continue;
-    if (threshold >= 0 && top.d > threshold) break;
+    // Small regions merge whatever the count and the threshold; the others until either stops them.
+    if (top.tier == 1 && count <= std::max(options.target_regions, 1)) break;
+    if (top.tier == 1 && threshold >= 0 && top.d > threshold) break;
+    if (top.tier == 0) {
+      ++out.small_merges;
+      if (count <= std::max(options.target_regions, 1)) ++out.below_target;
+    }
     int keep = top.i, gone = top.j;
     if (area[gone] > area[keep] || (area[gone] == area[keep] && gone < keep)) std::swap(keep, gone);
     // Merge `gone` into `keep`.
@@ -460,7 +473,7 @@ MergeResult merge_regions(const TriangleMesh& mesh, const MeshTopology& topo, co
     ++out.merges;
     for (const auto& [k, len] : border[keep]) {
       const int a = std::min(keep, k), b = std::max(keep, k);
-      heap.push({dist(a, b), a, b, version[a], version[b]});
+      heap.push({dist(a, b), a, b, version[a], version[b], tier_of(a, b)});
     }
   }
   // Relabel: follow merges, then number by first face.

@@ -231,17 +231,65 @@ struct SingletonRegions {
 TEST(RegionMerging, MeetsTheTargetExactlyAndKeepsRegionsConnected) {
   const SingletonRegions s(1);
   const auto& [m, t, start, f] = s;
+  // Singletons are each 1/256 of the area: with no minimum area they merge down to the target exactly.
   for (int target : {1, 5, 17, 100}) {
-    const MergeResult r = merge_regions(m, t, start, f, {.target_regions = target});
+    const MergeResult r = merge_regions(m, t, start, f, {.target_regions = target, .min_area_fraction = 0});
     EXPECT_EQ(r.regions.count, target);
     EXPECT_EQ(r.merges, static_cast<int>(m.num_faces()) - target);
+    EXPECT_EQ(r.small_merges, 0);
     EXPECT_TRUE(regions_connected(m, r.regions));
   }
-  const MergeResult none = merge_regions(m, t, start, f, {.target_regions = 1, .threshold = 0.0});
+  const MergeResult none = merge_regions(m, t, start, f, {.target_regions = 1, .threshold = 0.0, .min_area_fraction = 0});
   EXPECT_EQ(none.regions.count, start.count);  // every D_ij exceeds a zero threshold
-  const MergeResult automatic = merge_regions(m, t, start, f, {.target_regions = 1, .automatic_threshold = true});
+  const MergeResult automatic =
+      merge_regions(m, t, start, f, {.target_regions = 1, .automatic_threshold = true, .min_area_fraction = 0});
   EXPECT_GT(automatic.threshold_used, 0.0);
   EXPECT_GT(automatic.regions.count, 1);
+}
+
+// Regions under the minimum area merge first, whatever the target and the threshold: no specks are left, and a
+// target the data cannot give is not met.
+TEST(RegionMerging, SmallRegionsMergeFirstAndNoSpecksAreLeft) {
+  const SingletonRegions s(1);
+  const auto& [m, t, start, f] = s;
+  auto areas = [&](const Regions& r) {
+    std::vector<double> a(r.count, 0.0);
+    double total = 0;
+    for (Index face = 0; face < m.num_faces(); ++face) a[r.face_region[face]] += face_area(m, face), total += face_area(m, face);
+    for (double& x : a) x /= total;
+    return a;
+  };
+  // 256 singletons of 0.39% each, a minimum of 1%: all merge until every region holds at least 1%.
+  const MergeResult r = merge_regions(m, t, start, f, {.target_regions = 100, .threshold = 0.0, .min_area_fraction = 0.01});
+  EXPECT_LE(r.regions.count, 100);
+  EXPECT_GT(r.below_target, 0);
+  EXPECT_EQ(r.small_merges, r.merges);
+  for (double a : areas(r.regions)) EXPECT_GE(a, 0.01);
+  EXPECT_TRUE(regions_connected(m, r.regions));
+
+  // Two halves (by the sign of x) and three single faces of a very different feature inside them: asked for two
+  // regions, the specks go into the halves they sit in.
+  Regions two;
+  two.face_region.resize(m.num_faces());
+  Features g;
+  g.dimension = 1;
+  g.values.assign(m.num_vertices(), 0.0);
+  for (Index face = 0; face < m.num_faces(); ++face) {
+    const Triangle& tri = m.triangles[face];
+    two.face_region[face] = (m.positions[tri[0]] + m.positions[tri[1]] + m.positions[tri[2]]).x() > 0;
+  }
+  two.count = 2;
+  const std::vector<Index> specks = {5, 77, 200};
+  for (std::size_t k = 0; k < specks.size(); ++k) {
+    two.face_region[specks[k]] = 2 + static_cast<int>(k);
+    for (Index v : m.triangles[specks[k]]) g.values[v] = 1.0;
+  }
+  two.count = 5;
+  const MergeResult halves = merge_regions(m, t, two, g, {.target_regions = 2});
+  EXPECT_EQ(halves.regions.count, 2);
+  EXPECT_EQ(halves.small_merges, 3);
+  EXPECT_EQ(halves.below_target, 0);
+  for (double a : areas(halves.regions)) EXPECT_GT(a, 0.4);
 }
 
 TEST(RegionColors, DistinctUpToTwentyRegionsAndAdjacentRegionsAlwaysDiffer) {

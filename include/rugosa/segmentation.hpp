@@ -63,7 +63,12 @@ struct MergeOptions {
   int target_regions = 10;        ///< stop at this many regions (if the graph allows it)
   double threshold = -1;          ///< stop when the smallest D_ij exceeds this (< 0: no threshold)
   bool automatic_threshold = false;  ///< threshold = median + 2 MAD of the initial D_ij (overrides threshold)
-  double min_area_fraction = 0.01;   ///< regions below this fraction of the area merge first (D_size)
+  /// Regions below this fraction of the surface's area merge first (0.5%).
+  double min_area_fraction = 0.005;
+  /// true: every pair with a region under min_area_fraction merges before any other pair, whatever the target
+  /// count and the threshold, so that no speck is left (the result may have fewer regions than asked:
+  /// MergeResult::below_target says how many fewer). false: such pairs only get D_ij x 1e-5 (rugosa 0.1).
+  bool small_regions_first = true;
 };
 
 /// Two regions that share edges (a < b) and how many edges they share.
@@ -81,13 +86,16 @@ struct MergeResult {
   Regions regions;
   double threshold_used = -1;  ///< the threshold in force (automatic or given), -1 if none
   int merges = 0;
+  int small_merges = 0;  ///< merges of a region under MergeOptions::min_area_fraction
+  int below_target = 0;  ///< of these, merges past the target count: regions fewer than asked for that reason
   std::vector<RegionBorder> borders;  ///< region_borders() of `regions`
 };
 
 /// Region merging on the region adjacency graph, smallest D_ij first (a priority queue with lazy deletion):
-/// D_ij = (||C_i - C_j||^2 + 1e-10) x min(P_i, P_j) / P_ij x (1e-5 if min(A_i, A_j) < A_min else 1), with C the
-/// area-weighted mean feature of a region, P its perimeter, P_ij the common border length and A the area. The
-/// smaller region merges into the larger. Stops at target_regions, or when the smallest D_ij exceeds the threshold.
+/// D_ij = (||C_i - C_j||^2 + 1e-10) x min(P_i, P_j) / P_ij, with C the area-weighted mean feature of a region, P
+/// its perimeter, P_ij the common border length. Pairs with a region of area under A_min merge first, each small
+/// region into its neighbour of least D_ij, until none is left. The smaller region merges into the larger. Stops
+/// at target_regions, or when the smallest D_ij exceeds the threshold.
 MergeResult merge_regions(const TriangleMesh& mesh, const MeshTopology& topology, const Regions& regions,
                           const Features& features, const MergeOptions& options = {});
 
