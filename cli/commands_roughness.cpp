@@ -98,6 +98,12 @@ void run_roughness(const RoughnessSettings& s) {
   const WaveletDecomposition d =
       analyze(h, file.mesh, {.predict = parse_prediction(s.predict), .update = parse_update(s.update)});
   RoughnessOptions options;
+  // normal_roughness compares every level with the smooth (modified Butterfly) surface through the coarser one.
+  WaveletDecomposition smooth;
+  if (std::find(measures.begin(), measures.end(), Measure::NormalRoughness) != measures.end()) {
+    smooth = analyze(h, file.mesh, {.predict = Prediction::Zorin});
+    options.smooth_analysis = &smooth;
+  }
   options.stretch = s.stretch;
   options.curvature.radius = s.radius;
   options.length_scale = length_scale;
@@ -175,7 +181,7 @@ void add_roughness_command(CLI::App& app) {
   cmd->add_option("--level", s->level, "Analysis level j (0 = base) or all")->default_val("all");
   cmd->add_option("--measures", s->measures,
                   "Measures (default all): norm log_norm angle_half angle_full kmin kmax curvature_deviation "
-                  "smoothing_difference")
+                  "smoothing_difference normal_roughness)")
       ->delimiter(',');
   cmd->add_option("--color", s->color, "Measure that colours the vertices")->default_val("log_norm");
   cmd->add_option("--predict", s->predict, "Prediction of the analysis")

@@ -32,6 +32,8 @@ struct SegmentSettings {
   std::vector<double> weights;
   int clusters = 2, regions = 10, color_level = -1;
   double min_region_area = MergeOptions{}.min_area_fraction;
+  std::string classify = "kmeans";
+  double rough_above = SegmentOptions{}.rough_above;
   std::uint64_t seed = 1;
   double threshold = -1;
   bool auto_threshold = false, snapshots = false, report = false, remesh = false, overwrite = false, triangulate = false,
@@ -110,6 +112,10 @@ void run_segment(const SegmentSettings& s) {
   o.merge.threshold = s.threshold;
   o.merge.automatic_threshold = s.auto_threshold;
   o.merge.min_area_fraction = s.min_region_area;
+  o.classify = parse_classification(s.classify);
+  o.rough_above = s.rough_above;
+  // The absolute scale is kept beside the other measures, for the region table, whenever it is the classes' scale.
+  if (o.classify == Classification::Absolute) o.kept_measures.push_back(Measure::NormalRoughness);
   o.merge_descriptor = parse_merge_descriptor(s.merge_descriptor);
   if (s.level != "all") {
     try {
@@ -160,7 +166,8 @@ void run_segment(const SegmentSettings& s) {
                              {"weights", s.weights}, {"clusters", s.clusters}, {"regions", s.regions},
                              {"threshold", s.threshold >= 0 ? nlohmann::ordered_json(s.threshold) : nlohmann::ordered_json()},
                              {"auto_threshold", s.auto_threshold},
-                             {"merge_descriptor", s.merge_descriptor}, {"seed", s.seed},
+                             {"merge_descriptor", s.merge_descriptor}, {"seed", s.seed}, {"classify", s.classify},
+                             {"rough_above", s.classify == "absolute" ? nlohmann::ordered_json(s.rough_above) : nlohmann::ordered_json()},
                              {"color_level", color_level}};
     summary["seconds"] = {{"read", seconds_read}, {"hierarchy", seg.seconds_hierarchy}, {"analysis", seg.seconds_analysis}};
     if (remeshed) summary["seconds"]["remesh"] = seconds_remesh;
@@ -226,26 +233,37 @@ void run_segment(const SegmentSettings& s) {
       // K-means class (the class most of its faces' corners are in; 0 = smoothest).
       const int R = L.merged.regions.count, K = std::max(1, L.clustering.count);
       std::vector<std::size_t> faces(R, 0), votes(std::size_t(R) * K, 0);
-      std::vector<double> area(R, 0.0), rough(R, 0.0);
+      std::vector<double> area(R, 0.0), rough(R, 0.0), absolute(R, 0.0);
+      double total_area = 0, rough_area = 0;  // by the classes of the faces' corners, before regions form
+      const auto absolute_it = std::find(L.measures.begin(), L.measures.end(), Measure::NormalRoughness);
+      const std::vector<double>* absolute_values =
+          absolute_it == L.measures.end() ? nullptr : &L.measure_values[absolute_it - L.measures.begin()];
       for (Index f = 0; f < L.mesh.num_faces(); ++f) {
         const int r = L.merged.regions.face_region[f];
         ++faces[r];
         area[r] += face_area(L.mesh, f);
+        int rough_corners = 0;
         for (Index v : L.mesh.triangles[f]) {
+          rough_corners += K > 1 && L.clustering.label[v] == K - 1;
           rough[r] += L.features.row(v)[0] / 3.0;
+          if (absolute_values) absolute[r] += (*absolute_values)[v] / 3.0;
           ++votes[std::size_t(r) * K + std::clamp(L.clustering.label[v], 0, K - 1)];
         }
+        total_area += face_area(L.mesh, f);
+        if (rough_corners >= 2) rough_area += face_area(L.mesh, f);
       }
       nlohmann::ordered_json regions = nlohmann::ordered_json::array();
       for (int r = 0; r < R; ++r) {
         const auto first = votes.begin() + std::ptrdiff_t(r) * K;
         const int cls = static_cast<int>(std::max_element(first, first + K) - first);
-        regions.push_back({{"label", r},
-                           {"faces", faces[r]},
-                           {"area", area[r]},
-                           {"mean_roughness", rough[r] / faces[r]},
-                           {"class", cls},
-                           {"roughness_class", class_name(cls, K)}});
+        nlohmann::ordered_json region = {{"label", r},
+                                         {"faces", faces[r]},
+                                         {"area", area[r]},
+                                         {"mean_roughness", rough[r] / faces[r]},
+                                         {"class", cls},
+                                         {"roughness_class", class_name(cls, K)}};
+        if (absolute_values) region["absolute_roughness"] = absolute[r] / faces[r];
+        regions.push_back(std::move(region));
       }
       levels.push_back({{"level", L.level},
                         {"faces", L.mesh.num_faces()},
@@ -260,6 +278,8 @@ void run_segment(const SegmentSettings& s) {
                                                : L.merged.threshold_used >= 0 ? "threshold"
                                                                               : "adjacency"},
                         {"regions_asked", s.regions},
+                        // The area of the faces with at least two corners in the roughest class, over the level's.
+                        {"rough_area_fraction", total_area > 0 ? rough_area / total_area : 0.0},
                         {"small_regions_merged", L.merged.small_merges},
                         {"seconds", {{"features", L.seconds_features}, {"kmeans", L.seconds_kmeans},
                                      {"growing", L.seconds_growing}, {"merging", L.seconds_merging}}},
@@ -314,11 +334,20 @@ void add_segment_command(CLI::App& app) {
                   "--regions (0: none)")
       ->default_val(MergeOptions{}.min_area_fraction)
       ->check(CLI::Range(0.0, 0.5));
+  cmd->add_option("--classify", s->classify,
+                  "kmeans: classes from K-means on the features, relative to each mesh (the paper); absolute: rough "
+                  "where normal_roughness (normal details beyond the smooth surface, over the edge length) is above "
+                  "--rough-above, the same scale on every mesh and level")
+      ->check(CLI::IsMember({"kmeans", "absolute"}))
+      ->default_val("kmeans");
+  cmd->add_option("--rough-above", s->rough_above, "The bound of --classify absolute")
+      ->default_val(SegmentOptions{}.rough_above)
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--clusters", s->clusters, "K of K-means")->default_val(2)->check(CLI::Range(1, 64));
   cmd->add_option("--regions", s->regions, "Target number of regions after merging")->default_val(10)->check(CLI::Range(1, 1 << 30));
   cmd->add_option("--level", s->level, "Analysis level to segment (0 = base) or all")->default_val("all");
   cmd->add_option("--features", s->features, "Per-vertex features (norm log_norm angle_half angle_full kmin kmax "
-                                             "curvature_deviation smoothing_difference)")
+                                             "curvature_deviation smoothing_difference normal_roughness)")
       ->delimiter(',');
   cmd->add_option("--weights", s->weights, "One weight per feature")->delimiter(',');
   cmd->add_option("--predict", s->predict, "Prediction of the analysis")

@@ -87,7 +87,8 @@ const char* description_of(const std::string& measure) {
       {"kmin", "minimum principal curvature"},
       {"kmax", "maximum principal curvature"},
       {"curvature_deviation", "local standard deviation of curvature"},
-      {"smoothing_difference", "normal change under Laplacian smoothing"}};
+      {"smoothing_difference", "normal change under Laplacian smoothing"},
+      {"normal_roughness", "normal detail beyond the smooth surface, over the edge length (absolute)"}};
   const auto it = d.find(measure);
   return it == d.end() ? "" : it->second;
 }

@@ -28,7 +28,7 @@ constexpr std::size_t kMinParallel = 1 << 15;  // below this many items the hand
 // The same where one hand-over to the helper serves more work per item: several steps, or two lists a pass.
 constexpr std::size_t kMinParallelSteps = 1 << 14;
 constexpr const char* kNames[] = {"norm", "log_norm", "angle_half", "angle_full", "kmin", "kmax",
-                                  "curvature_deviation", "smoothing_difference"};
+                                  "curvature_deviation", "smoothing_difference", "normal_roughness"};
 
 // Wide vector versions where the processor has them, chosen when the library is loaded. The file is compiled
 // without contracted multiply-adds (src/CMakeLists.txt), so every version gives the same bits as the baseline.
@@ -221,19 +221,47 @@ void pair_sums_to_means(const Index* __restrict offsets, std::size_t count, cons
 const char* measure_name(Measure m) { return kNames[static_cast<int>(m)]; }
 
 Measure parse_measure(const std::string& name) {
-  for (int i = 0; i < 8; ++i)
+  for (int i = 0; i < static_cast<int>(std::size(kNames)); ++i)
     if (name == kNames[i]) return static_cast<Measure>(i);
   throw InvalidArgument("unknown measure '" + name +
-                        "' (norm, log_norm, angle_half, angle_full, kmin, kmax, curvature_deviation, smoothing_difference)");
+                        "' (norm, log_norm, angle_half, angle_full, kmin, kmax, curvature_deviation, smoothing_difference, "
+                        "normal_roughness)");
 }
 
 std::vector<Measure> all_measures() {
   std::vector<Measure> m;
-  for (int i = 0; i < 8; ++i) m.push_back(static_cast<Measure>(i));
+  for (int i = 0; i <= static_cast<int>(Measure::NormalRoughness); ++i) m.push_back(static_cast<Measure>(i));
   return m;
 }
 
 bool is_wavelet_measure(Measure m) { return static_cast<int>(m) <= static_cast<int>(Measure::AngleFull); }
+
+std::vector<double> normal_roughness(const TriangleMesh& level, const MeshTopology& topo,
+                                     std::span<const Vec3> smooth_details) {
+  if (smooth_details.size() != topo.num_edges())
+    throw InvalidArgument(fmt::format("normal_roughness: {} details for {} edges", smooth_details.size(),
+                                      topo.num_edges()));
+  std::vector<Vec3> face_normal(level.num_faces());
+  for (Index f = 0; f < level.num_faces(); ++f) {
+    const Triangle& t = level.triangles[f];
+    face_normal[f] = (level.positions[t[1]] - level.positions[t[0]]).cross(level.positions[t[2]] - level.positions[t[0]]);
+    const double n = face_normal[f].norm();
+    if (n > 0) face_normal[f] /= n;
+  }
+  std::vector<double> sum(level.num_vertices(), 0.0);
+  std::vector<Index> count(level.num_vertices(), 0);
+  for (Index e = 0; e < topo.num_edges(); ++e) {
+    const auto [a, b] = topo.edges[e];
+    const double length = (level.positions[a] - level.positions[b]).norm();
+    Vec3 n = face_normal[topo.edge_faces[e][0]];
+    if (topo.edge_faces[e][1] != kInvalidIndex) n += face_normal[topo.edge_faces[e][1]];
+    const double nn = n.norm();
+    const double r = length > 0 && nn > 0 ? std::abs(smooth_details[e].dot(n / nn)) / length : 0.0;
+    for (Index v : {a, b}) sum[v] += r * r, ++count[v];
+  }
+  for (Index v = 0; v < level.num_vertices(); ++v) sum[v] = count[v] ? std::sqrt(sum[v] / count[v]) : 0.0;
+  return sum;
+}
 
 WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshTopology& topo,
                                           std::span<const Vec3> coefficients, double length_scale, double stretch,
@@ -436,12 +464,14 @@ LevelRoughness level_roughness(const SubdivisionHierarchy& h, const TriangleMesh
   out.measures = measures;
   out.mesh.triangles = h.levels[j].triangles;
   out.mesh.positions = d.approximations[j];
-  bool need_wavelet = false, need_curvature = false;
+  bool need_wavelet = false, need_curvature = false, need_smooth = false;
   for (Measure m : measures) {
+    need_smooth |= m == Measure::NormalRoughness;
     need_wavelet |= is_wavelet_measure(m);
     need_curvature |= m == Measure::KMin || m == Measure::KMax || m == Measure::CurvatureDeviation;
   }
-  const bool only_wavelet = std::all_of(measures.begin(), measures.end(), is_wavelet_measure);
+  const bool only_wavelet = std::all_of(measures.begin(), measures.end(),
+                                        [](Measure m) { return is_wavelet_measure(m) || m == Measure::NormalRoughness; });
   out.topology = level_topology(h, j, options.vertex_rings || !only_wavelet);
   const MeshTopology& topo = out.topology;
 
@@ -451,6 +481,12 @@ LevelRoughness level_roughness(const SubdivisionHierarchy& h, const TriangleMesh
     w = wavelet_edge_measures(out.mesh, topo, d.coefficients[j], length_scale, options.stretch, measures);
   CurvatureTensors k;
   if (need_curvature) k = curvature_tensors(out.mesh, topo, options.curvature);
+  WaveletDecomposition own_smooth;
+  const WaveletDecomposition* smooth = options.smooth_analysis;
+  if (need_smooth && !smooth) {
+    own_smooth = LiftingTransform(h, {.predict = Prediction::Zorin}).analyze(level_ordered_positions(h, input), false);
+    smooth = &own_smooth;
+  }
   // Edge values first, so that edge_to_vertex_means() makes the wavelet measures' vertex means together.
   out.edge.resize(measures.size());
   out.vertex.resize(measures.size());
@@ -476,6 +512,7 @@ LevelRoughness level_roughness(const SubdivisionHierarchy& h, const TriangleMesh
       case Measure::KMax: out.vertex[i] = take(k.kmax, i); break;
       case Measure::CurvatureDeviation: out.vertex[i] = curvature_deviation(out.mesh, topo, k, options.deviation); break;
       case Measure::SmoothingDifference: out.vertex[i] = smoothing_difference(out.mesh, topo, options.smoothing); break;
+      case Measure::NormalRoughness: out.vertex[i] = normal_roughness(out.mesh, topo, smooth->coefficients[j]); break;
     }
     if (is_wavelet_measure(measures[i])) {
       edge_values.emplace_back(out.edge[i]);

@@ -9,6 +9,32 @@
 
 namespace rugosa {
 namespace {
+
+bool needs_smooth_analysis(const SegmentOptions& o) {
+  auto has = [](const std::vector<Measure>& v) {
+    return std::find(v.begin(), v.end(), Measure::NormalRoughness) != v.end();
+  };
+  return o.classify == Classification::Absolute || has(o.features) || has(o.kept_measures);
+}
+
+// Two classes by the absolute scale: 1 where normal_roughness is above the bound. Centroids: the features' means.
+Clustering classify_absolute(const std::vector<double>& roughness, const Features& features, double rough_above) {
+  Clustering c;
+  c.count = 2;
+  c.label.resize(roughness.size());
+  c.centroid.assign(2, std::vector<double>(features.dimension, 0.0));
+  std::size_t members[2] = {0, 0};
+  for (Index v = 0; v < roughness.size(); ++v) {
+    const int k = roughness[v] > rough_above;
+    c.label[v] = k;
+    ++members[k];
+    for (int d = 0; d < features.dimension; ++d) c.centroid[k][d] += features.row(v)[d];
+  }
+  for (int k = 0; k < 2; ++k)
+    for (double& x : c.centroid[k]) x = members[k] ? x / members[k] : 0.0;
+  return c;
+}
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -44,6 +70,8 @@ const char* merge_descriptor_name(MergeDescriptor d) {
 
 Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
   if (options.features.empty()) throw InvalidArgument("segmentation needs at least one feature");
+  if (options.classify == Classification::Absolute && !(options.rough_above >= 0))
+    throw InvalidArgument(fmt::format("the absolute roughness bound must be 0 or more, not {}", options.rough_above));
   if (!options.weights.empty() && options.weights.size() != options.features.size())
     throw InvalidArgument(fmt::format("{} weights for {} features", options.weights.size(), options.features.size()));
   Segmentation s;
@@ -72,6 +100,12 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
   WaveletDecomposition d =
       LiftingTransform(s.hierarchy, options.lifting).analyze(level_ordered_positions(s.hierarchy, mesh), false);
   s.seconds_analysis = seconds_since(t0);
+  // The absolute roughness compares each level with the smooth surface through the coarser one.
+  WaveletDecomposition smooth;
+  if (needs_smooth_analysis(options)) {
+    smooth = LiftingTransform(s.hierarchy, {.predict = Prediction::Zorin}).analyze(level_ordered_positions(s.hierarchy, mesh), false);
+    ropt.smooth_analysis = &smooth;
+  }
   ropt.keep_edge_values = false;  // only the vertex values make features
   ropt.vertex_rings = false;      // growing and merging need edges and the faces across them
 
@@ -83,6 +117,8 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
     return measures.size() - 1;
   };
   for (Measure m : options.kept_measures) column(m);
+  const std::size_t roughness_column =
+      options.classify == Classification::Absolute ? column(Measure::NormalRoughness) : measures.size();
   std::vector<std::size_t> feature_columns, merge_columns;
   for (Measure m : options.features) feature_columns.push_back(column(m));
   std::vector<double> merge_weights;
@@ -119,7 +155,9 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
     }
     L.seconds_features = seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
-    L.clustering = kmeans(L.features, options.kmeans);
+    L.clustering = options.classify == Classification::Absolute
+                       ? classify_absolute(L.measure_values[roughness_column], L.features, options.rough_above)
+                       : kmeans(L.features, options.kmeans);
     L.seconds_kmeans = seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
     L.grown = grow_regions(L.mesh, topo, L.clustering.label, L.features);
@@ -132,6 +170,12 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
     s.levels.push_back(std::move(L));
   }
   return s;
+}
+
+Classification parse_classification(const std::string& name) {
+  if (name == "kmeans") return Classification::KMeans;
+  if (name == "absolute") return Classification::Absolute;
+  throw InvalidArgument("unknown classification '" + name + "' (kmeans or absolute)");
 }
 
 std::vector<int> labels_on_input(const Segmentation& s, const LevelSegmentation& L) {

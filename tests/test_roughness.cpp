@@ -472,3 +472,51 @@ TEST(Roughness, OnlyTheAskedMeasuresAndNoVertexRingsGiveTheSameValues) {
   EXPECT_EQ(a.normalized, b.normalized);
   EXPECT_TRUE(level_roughness(h, ex.mesh, d, j, {Measure::LogNorm, Measure::KMax}, lean).topology.has_vertex_rings());
 }
+
+// The absolute scale: normal details beyond the smooth surface, over the edge length. Smooth examples stay far
+// below the default bound (0.05) at every level of at least 100 vertices, whatever their curvature; rough regions
+// are far above it. (A coarser base, such as the torus's 32 vertices, predicts the smooth surface too poorly:
+// its level-0 details reach 8% of the edge length.)
+TEST(Roughness, NormalRoughnessIsAbsolute) {
+  for (ExampleShape shape : {ExampleShape::Sphere, ExampleShape::Torus, ExampleShape::Patch}) {
+    for (double roughness : {0.0, 0.5}) {
+      const Example ex = make_example(shape, {.levels = 5, .seed = 3, .roughness = roughness});
+      const SubdivisionHierarchy h = recover_hierarchy(ex.mesh);
+      const WaveletDecomposition d = analyze(h, ex.mesh, {});
+      const WaveletDecomposition smooth = analyze(h, ex.mesh, {.predict = Prediction::Zorin});
+      for (int j = 0; j < h.depth(); ++j) {
+        // The same values whether level_roughness() makes the smooth analysis or is given it.
+        const LevelRoughness own = level_roughness(h, ex.mesh, d, j, {Measure::NormalRoughness});
+        const LevelRoughness given =
+            level_roughness(h, ex.mesh, d, j, {Measure::NormalRoughness}, {.smooth_analysis = &smooth});
+        ASSERT_EQ(own.vertex[0], given.vertex[0]);
+        std::vector<double> in_truth, outside;
+        for (Index v = 0; v < own.vertex[0].size(); ++v)
+          (ex.vertex_truth[h.vertex_order[v]] ? in_truth : outside).push_back(own.vertex[0][v]);
+        auto median = [](std::vector<double> x) {
+          std::nth_element(x.begin(), x.begin() + x.size() / 2, x.end());
+          return x[x.size() / 2];
+        };
+        const std::string where = "shape " + std::to_string(int(shape)) + " level " + std::to_string(j);
+        if (h.levels[j].num_vertices < 100) continue;
+        if (roughness == 0) {
+          const double highest = *std::max_element(own.vertex[0].begin(), own.vertex[0].end());
+          EXPECT_LT(highest, 0.05) << where;
+        } else {
+          EXPECT_GT(median(in_truth), 0.1) << where;
+          EXPECT_LT(median(outside), 0.05) << where;
+        }
+      }
+    }
+  }
+  // By definition on a grid lifted along z at its odd vertices: |d . n| / l.
+  TriangleMesh flat = test::grid(2);
+  const MeshTopology t = build_topology(flat);
+  std::vector<Vec3> details(t.num_edges(), Vec3::Zero());
+  details[0] = Vec3(0.3, 0, 0.25);  // tangential part ignored
+  const std::vector<double> r = normal_roughness(flat, t, details);
+  const double length = (flat.positions[t.edges[0][0]] - flat.positions[t.edges[0][1]]).norm();
+  const Index a = t.edges[0][0];
+  EXPECT_NEAR(r[a], std::sqrt(std::pow(0.25 / length, 2) / t.valence(a)), 1e-15);
+  EXPECT_THROW(normal_roughness(flat, t, std::vector<Vec3>(3)), InvalidArgument);
+}

@@ -530,3 +530,47 @@ TEST(Segment, MergeDescriptorChoosesWhatMergingCompares) {
   EXPECT_STREQ(merge_descriptor_name(MergeDescriptor::Curvature), "curvature");
   EXPECT_THROW(parse_merge_descriptor("area"), InvalidArgument);
 }
+
+namespace {
+// The share of a level's area in faces with at least two corners in the roughest class.
+double rough_area(const LevelSegmentation& L) {
+  double total = 0, rough = 0;
+  for (Index f = 0; f < L.mesh.num_faces(); ++f) {
+    int corners = 0;
+    for (Index v : L.mesh.triangles[f]) corners += L.clustering.label[v] == L.clustering.count - 1;
+    total += face_area(L.mesh, f);
+    if (corners >= 2) rough += face_area(L.mesh, f);
+  }
+  return rough / total;
+}
+}  // namespace
+
+// Classes on the absolute scale: a smooth mesh has (almost) nothing rough, and more noise never means less rough
+// area, at every level of at least 100 vertices (see Roughness.NormalRoughnessIsAbsolute for coarser ones).
+TEST(Segment, AbsoluteClassesMeanTheSameOnEveryMesh) {
+  const SegmentOptions absolute = {.merge = {.target_regions = 2}, .classify = Classification::Absolute};
+  for (ExampleShape shape : {ExampleShape::Sphere, ExampleShape::Torus, ExampleShape::Patch}) {
+    std::vector<double> previous;
+    for (double roughness : {0.0, 0.1, 0.2, 0.4, 0.8}) {
+      const Example ex = make_example(shape, {.levels = 4, .seed = 5, .roughness = roughness});
+      const Segmentation s = segment(ex.mesh, absolute);
+      std::vector<double> areas;
+      for (const LevelSegmentation& L : s.levels) {
+        ASSERT_EQ(L.clustering.count, 2);
+        if (L.mesh.num_vertices() < 100) continue;
+        areas.push_back(rough_area(L));
+        if (roughness == 0) {
+          EXPECT_LE(areas.back(), 0.05) << int(shape) << " level " << L.level;
+        }
+      }
+      for (std::size_t j = 0; j < previous.size(); ++j)
+        EXPECT_GE(areas[j] + 1e-12, previous[j]) << int(shape) << " roughness " << roughness << " level " << j;
+      previous = areas;
+    }
+  }
+  EXPECT_THROW(segment(make_example(ExampleShape::Sphere, {.levels = 2}).mesh,
+                       {.classify = Classification::Absolute, .rough_above = -1}),
+               InvalidArgument);
+  EXPECT_EQ(parse_classification("absolute"), Classification::Absolute);
+  EXPECT_THROW(parse_classification("gmm"), InvalidArgument);
+}

@@ -27,9 +27,13 @@
 namespace rugosa {
 
 /// The measures rugosa computes, by their file and CLI names.
-enum class Measure { Norm, LogNorm, AngleHalf, AngleFull, KMin, KMax, CurvatureDeviation, SmoothingDifference };
+enum class Measure {
+  Norm, LogNorm, AngleHalf, AngleFull, KMin, KMax, CurvatureDeviation, SmoothingDifference,
+  NormalRoughness  ///< absolute: see normal_roughness()
+};
 
-/// "norm", "log_norm", "angle_half", "angle_full", "kmin", "kmax", "curvature_deviation", "smoothing_difference".
+/// "norm", "log_norm", "angle_half", "angle_full", "kmin", "kmax", "curvature_deviation", "smoothing_difference",
+/// "normal_roughness".
 const char* measure_name(Measure m);
 /// \throw InvalidArgument for an unknown name.
 Measure parse_measure(const std::string& name);
@@ -53,6 +57,15 @@ struct WaveletEdgeMeasures {
 WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshTopology& topology,
                                           std::span<const Vec3> coefficients, double length_scale,
                                           double stretch = 5.0, std::span<const Measure> only = {});
+
+/// The absolute roughness of level j, per vertex: the root mean square over the vertex's edges e of
+/// |d_e . n_e| / l_e, with d_e the detail of a modified-Butterfly (Zorin) analysis at e (`smooth_details`: how
+/// far M^{j+1}'s new vertex lies from the smooth surface through M^j, which a smooth surface makes small at any
+/// curvature), n_e the normal of M^j at the edge and l_e the edge's length in M^j. Dimensionless, without any
+/// per-mesh scaling: 0.1 means normal details of a tenth of the local edge length, on any mesh and at any level.
+/// \throw InvalidArgument when `smooth_details` does not have one detail per edge.
+std::vector<double> normal_roughness(const TriangleMesh& level, const MeshTopology& topology,
+                                     std::span<const Vec3> smooth_details);
 
 /// Mean over each vertex's edges of a per-edge value (0 for a vertex without edges).
 /// \throw InvalidArgument when `edge_values` does not have one value per edge.
@@ -129,6 +142,9 @@ double roughness_length_scale(const TriangleMesh& mesh);
 struct RoughnessOptions {
   double stretch = 5.0;       ///< the log_norm stretch factor
   double length_scale = 0.0;  ///< the l of the norm measures; 0: roughness_length_scale(input)
+  /// For normal_roughness: a modified-Butterfly (Prediction::Zorin, no update) analysis of the same mesh and
+  /// hierarchy, made once for every level; null: level_roughness() makes one when it needs it.
+  const WaveletDecomposition* smooth_analysis = nullptr;
   /// false: LevelRoughness::edge is left empty, its values freed as soon as the vertex means are made (8 bytes per
   /// edge and wavelet measure less at the peak).
   bool keep_edge_values = true;

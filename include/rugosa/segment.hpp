@@ -25,6 +25,15 @@ MergeDescriptor parse_merge_descriptor(const std::string& name);
 /// The name parse_merge_descriptor() reads.
 const char* merge_descriptor_name(MergeDescriptor d);
 
+/// How segment() classes the vertices before growing regions.
+enum class Classification {
+  KMeans,    ///< K-means on the features, normalised per level (the paper): classes relative to each mesh
+  Absolute,  ///< rough where normal_roughness() exceeds SegmentOptions::rough_above: the same scale on every mesh
+};
+
+/// "kmeans" or "absolute". \throw InvalidArgument for another name.
+Classification parse_classification(const std::string& name);
+
 /// Options of segment().
 struct SegmentOptions {
   LiftingOptions lifting;  ///< default: midpoint, no update (the paper's choice)
@@ -36,6 +45,10 @@ struct SegmentOptions {
   MergeDescriptor merge_descriptor = MergeDescriptor::Roughness;
   RoughnessOptions roughness;
   std::vector<int> levels;  ///< analysis levels to segment (default: all, 0..J-1)
+  Classification classify = Classification::KMeans;
+  /// With Classification::Absolute: a vertex is rough (class 1) where its normal_roughness is above this, smooth
+  /// (class 0) elsewhere. 0.05: normal details beyond the smooth surface of 5% of the local edge length.
+  double rough_above = 0.05;
   /// Measures kept per level besides the features, for pictures and the report (LevelSegmentation::measures).
   std::vector<Measure> kept_measures = {Measure::Norm, Measure::LogNorm, Measure::AngleHalf, Measure::AngleFull};
 };
