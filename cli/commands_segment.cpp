@@ -30,7 +30,8 @@ struct SegmentSettings {
   std::string mesh, dir, level = "all", predict = "midpoint", update = "none", merge_descriptor = "roughness";
   std::vector<std::string> features = {"log_norm", "angle_half"};
   std::vector<double> weights;
-  int clusters = 2, regions = 10, color_level = -1;
+  std::string clusters = "2";  // K, or auto
+  int regions = 10, color_level = -1;
   double min_region_area = MergeOptions{}.min_area_fraction;
   std::string classify = "kmeans";
   double rough_above = SegmentOptions{}.rough_above;
@@ -106,7 +107,8 @@ void run_segment(const SegmentSettings& s) {
   o.features.clear();
   for (const auto& f : s.features) o.features.push_back(parse_measure(f));
   o.weights = s.weights;
-  o.kmeans.clusters = s.clusters;
+  o.auto_clusters = s.clusters == "auto";
+  o.kmeans.clusters = o.auto_clusters ? 3 : std::stoi(s.clusters);  // auto: K from 1 to 3
   o.kmeans.seed = s.seed;
   o.merge.target_regions = s.regions;
   o.merge.threshold = s.threshold;
@@ -163,7 +165,7 @@ void run_segment(const SegmentSettings& s) {
     }
     summary["subdivision_levels"] = J;
     summary["parameters"] = {{"predict", s.predict}, {"update", s.update}, {"features", s.features},
-                             {"weights", s.weights}, {"clusters", s.clusters}, {"regions", s.regions},
+                             {"weights", s.weights}, {"clusters", o.auto_clusters ? nlohmann::ordered_json("auto") : nlohmann::ordered_json(o.kmeans.clusters)}, {"regions", s.regions},
                              {"threshold", s.threshold >= 0 ? nlohmann::ordered_json(s.threshold) : nlohmann::ordered_json()},
                              {"auto_threshold", s.auto_threshold},
                              {"merge_descriptor", s.merge_descriptor}, {"seed", s.seed}, {"classify", s.classify},
@@ -268,6 +270,7 @@ void run_segment(const SegmentSettings& s) {
       levels.push_back({{"level", L.level},
                         {"faces", L.mesh.num_faces()},
                         {"clusters", L.clustering.count},
+                        {"cluster_bic", L.cluster_choice.bic},
                         {"grown_regions", L.grown.count},
                         {"regions", R},
                         {"threshold_used", L.merged.threshold_used >= 0 ? nlohmann::ordered_json(L.merged.threshold_used)
@@ -312,8 +315,12 @@ void run_segment(const SegmentSettings& s) {
         count_of(mesh.num_faces(), "face"), s.dir, count_of(file.mesh.num_faces(), "face"), s.dir,
         remesh_report_text(remesh_json));
   for (const auto& L : seg.levels)
-    fmt::print("  level {}: {}, {}, {}{}\n", L.level, count_of(L.mesh.num_faces(), "face"),
-               count_of(L.clustering.count, "cluster"), count_of(L.merged.regions.count, "region"),
+    fmt::print("  level {}: {}, {}{}, {}{}\n", L.level, count_of(L.mesh.num_faces(), "face"),
+               count_of(L.clustering.count, "cluster"),
+               s.clusters == "auto" && L.cluster_choice.clusters == 1
+                   ? fmt::format(" (nothing rough: under 1% of the vertices above --rough-above {:g})", s.rough_above)
+                   : "",
+               count_of(L.merged.regions.count, "region"),
                L.merged.below_target > 0
                    ? fmt::format(" ({} asked: the others were under {:g}% of the area, --min-region-area)", s.regions,
                                  100 * s.min_region_area)
@@ -343,7 +350,20 @@ void add_segment_command(CLI::App& app) {
   cmd->add_option("--rough-above", s->rough_above, "The bound of --classify absolute")
       ->default_val(SegmentOptions{}.rough_above)
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--clusters", s->clusters, "K of K-means")->default_val(2)->check(CLI::Range(1, 64));
+  cmd->add_option("--clusters", s->clusters,
+                  "K of K-means (1 to 64), or auto: per level the K from 1 to 3 of least BIC of a Gaussian mixture "
+                  "(1 where the features have one mode: nothing rough)")
+      ->default_val("2")
+      ->check([](const std::string& v) -> std::string {
+        if (v == "auto") return "";
+        try {
+          std::size_t used = 0;
+          const int k = std::stoi(v, &used);
+          if (used == v.size() && k >= 1 && k <= 64) return "";
+        } catch (...) {
+        }
+        return "--clusters is auto or a number from 1 to 64, not '" + v + "'";
+      });
   cmd->add_option("--regions", s->regions, "Target number of regions after merging")->default_val(10)->check(CLI::Range(1, 1 << 30));
   cmd->add_option("--level", s->level, "Analysis level to segment (0 = base) or all")->default_val("all");
   cmd->add_option("--features", s->features, "Per-vertex features (norm log_norm angle_half angle_full kmin kmax "

@@ -14,7 +14,7 @@ bool needs_smooth_analysis(const SegmentOptions& o) {
   auto has = [](const std::vector<Measure>& v) {
     return std::find(v.begin(), v.end(), Measure::NormalRoughness) != v.end();
   };
-  return o.classify == Classification::Absolute || has(o.features) || has(o.kept_measures);
+  return o.classify == Classification::Absolute || o.auto_clusters || has(o.features) || has(o.kept_measures);
 }
 
 // Two classes by the absolute scale: 1 where normal_roughness is above the bound. Centroids: the features' means.
@@ -117,8 +117,9 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
     return measures.size() - 1;
   };
   for (Measure m : options.kept_measures) column(m);
-  const std::size_t roughness_column =
-      options.classify == Classification::Absolute ? column(Measure::NormalRoughness) : measures.size();
+  const std::size_t roughness_column = options.classify == Classification::Absolute || options.auto_clusters
+                                           ? column(Measure::NormalRoughness)
+                                           : measures.size();
   std::vector<std::size_t> feature_columns, merge_columns;
   for (Measure m : options.features) feature_columns.push_back(column(m));
   std::vector<double> merge_weights;
@@ -155,9 +156,26 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
     }
     L.seconds_features = seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
-    L.clustering = options.classify == Classification::Absolute
-                       ? classify_absolute(L.measure_values[roughness_column], L.features, options.rough_above)
-                       : kmeans(L.features, options.kmeans);
+    if (options.classify == Classification::Absolute) {
+      L.clustering = classify_absolute(L.measure_values[roughness_column], L.features, options.rough_above);
+    } else {
+      KMeansOptions k = options.kmeans;
+      if (options.auto_clusters) {
+        // One class where nothing is rough on the absolute scale: K-means would still split off a "rougher half".
+        const std::vector<double>& absolute = L.measure_values[roughness_column];
+        const auto rough = std::count_if(absolute.begin(), absolute.end(), [&](double r) { return r > options.rough_above; });
+        L.cluster_choice = choose_cluster_count(L.features, std::max(1, options.kmeans.clusters), options.kmeans.seed);
+        int chosen = 1;
+        if (rough >= 0.01 * static_cast<double>(absolute.size()) && options.kmeans.clusters >= 2) {
+          chosen = 2;
+          for (int c = 3; c <= static_cast<int>(L.cluster_choice.bic.size()); ++c)
+            if (L.cluster_choice.bic[c - 1] < L.cluster_choice.bic[chosen - 1]) chosen = c;
+        }
+        L.cluster_choice.clusters = chosen;
+        k.clusters = chosen;
+      }
+      L.clustering = kmeans(L.features, k);
+    }
     L.seconds_kmeans = seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
     L.grown = grow_regions(L.mesh, topo, L.clustering.label, L.features);

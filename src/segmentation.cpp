@@ -241,6 +241,88 @@ Clustering kmeans(const Features& f, const KMeansOptions& options) {
   return out;
 }
 
+ClusterCountChoice choose_cluster_count(const Features& f, int max_clusters, std::uint64_t seed) {
+  if (max_clusters < 1) throw InvalidArgument("the most clusters to consider must be at least 1");
+  const Index all = f.size();
+  const int d = f.dimension;
+  if (all == 0 || d == 0) throw InvalidArgument("choosing a cluster count needs at least one vertex and one feature");
+  // The sample, in sorted order so that the numbering does not matter.
+  const std::vector<Index> order = rows_in_order(f);
+  const Index step = std::max<Index>(1, all / 100000);
+  Features x;
+  x.dimension = d;
+  for (Index i = 0; i < all; i += step) x.values.insert(x.values.end(), f.row(order[i]).begin(), f.row(order[i]).end());
+  const Index n = x.size();
+  std::vector<double> mean(d, 0.0), spread(d, 0.0);
+  for (Index i = 0; i < n; ++i)
+    for (int k = 0; k < d; ++k) mean[k] += x.row(i)[k] / n;
+  for (Index i = 0; i < n; ++i)
+    for (int k = 0; k < d; ++k) spread[k] += (x.row(i)[k] - mean[k]) * (x.row(i)[k] - mean[k]) / n;
+  std::vector<double> floor(d);
+  for (int k = 0; k < d; ++k) floor[k] = std::max(1e-4 * spread[k], 1e-12);
+  ClusterCountChoice out;
+  constexpr double kLog2Pi = 1.8378770664093453;
+  for (int K = 1; K <= max_clusters; ++K) {
+    // Start from k-means without its regularisation, then EM.
+    const Clustering start = kmeans(x, {.clusters = K, .seed = seed, .merge_distance = 0, .min_fraction = 0});
+    const int k_used = start.count;
+    std::vector<double> w(k_used, 0.0), mu(std::size_t(k_used) * d, 0.0), var(std::size_t(k_used) * d, 0.0);
+    std::vector<double> resp(std::size_t(n) * k_used, 0.0);
+    for (Index i = 0; i < n; ++i) resp[std::size_t(i) * k_used + start.label[i]] = 1;
+    double log_likelihood = -INFINITY;
+    for (int iteration = 0; iteration < 200; ++iteration) {
+      // M step.
+      std::fill(w.begin(), w.end(), 0.0), std::fill(mu.begin(), mu.end(), 0.0), std::fill(var.begin(), var.end(), 0.0);
+      for (Index i = 0; i < n; ++i)
+        for (int c = 0; c < k_used; ++c) {
+          const double r = resp[std::size_t(i) * k_used + c];
+          w[c] += r;
+          for (int k = 0; k < d; ++k) mu[std::size_t(c) * d + k] += r * x.row(i)[k];
+        }
+      for (int c = 0; c < k_used; ++c)
+        for (int k = 0; k < d; ++k) mu[std::size_t(c) * d + k] /= std::max(w[c], 1e-300);
+      for (Index i = 0; i < n; ++i)
+        for (int c = 0; c < k_used; ++c) {
+          const double r = resp[std::size_t(i) * k_used + c];
+          for (int k = 0; k < d; ++k) {
+            const double e = x.row(i)[k] - mu[std::size_t(c) * d + k];
+            var[std::size_t(c) * d + k] += r * e * e;
+          }
+        }
+      for (int c = 0; c < k_used; ++c)
+        for (int k = 0; k < d; ++k)
+          var[std::size_t(c) * d + k] = std::max(var[std::size_t(c) * d + k] / std::max(w[c], 1e-300), floor[k]);
+      for (double& v : w) v /= n;
+      // E step, with the log-likelihood (log-sum-exp per point).
+      double total = 0;
+      std::vector<double> logp(k_used);
+      for (Index i = 0; i < n; ++i) {
+        double top = -INFINITY;
+        for (int c = 0; c < k_used; ++c) {
+          double l = w[c] > 0 ? std::log(w[c]) : -INFINITY;
+          for (int k = 0; k < d; ++k) {
+            const double v = var[std::size_t(c) * d + k], e = x.row(i)[k] - mu[std::size_t(c) * d + k];
+            l -= 0.5 * (kLog2Pi + std::log(v) + e * e / v);
+          }
+          logp[c] = l;
+          top = std::max(top, l);
+        }
+        double sum = 0;
+        for (int c = 0; c < k_used; ++c) sum += std::exp(logp[c] - top);
+        total += top + std::log(sum);
+        for (int c = 0; c < k_used; ++c) resp[std::size_t(i) * k_used + c] = std::exp(logp[c] - top) / sum;
+      }
+      const bool converged = total - log_likelihood < 1e-7 * n;
+      log_likelihood = total;
+      if (converged) break;
+    }
+    const double parameters = k_used * (2.0 * d + 1) - 1;
+    out.bic.push_back(-2 * log_likelihood + parameters * std::log(static_cast<double>(n)));
+    if (out.bic.back() < out.bic[out.clusters - 1]) out.clusters = K;
+  }
+  return out;
+}
+
 Regions grow_regions(const TriangleMesh& mesh, const MeshTopology& topo, std::span<const int> cluster,
                      const Features& features) {
   const Index nf = mesh.num_faces();

@@ -574,3 +574,38 @@ TEST(Segment, AbsoluteClassesMeanTheSameOnEveryMesh) {
   EXPECT_EQ(parse_classification("absolute"), Classification::Absolute);
   EXPECT_THROW(parse_classification("gmm"), InvalidArgument);
 }
+
+// The BIC of Gaussian mixtures finds the number of well-separated blobs; segment() with auto_clusters gives a
+// smooth mesh one class (one region per component) and a rough one more, at every level of 100 vertices or more.
+TEST(Segment, ClusterCountFromTheData) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.03);
+  for (int blobs : {1, 2, 3}) {
+    Features f;
+    f.dimension = 2;
+    for (int i = 0; i < 3000; ++i) {
+      const int b = i % blobs;
+      f.values.push_back(0.2 + 0.3 * b + noise(rng));
+      f.values.push_back(0.5 - 0.2 * b + noise(rng));
+    }
+    const ClusterCountChoice c = choose_cluster_count(f, 3);
+    EXPECT_EQ(c.clusters, blobs);
+    ASSERT_EQ(c.bic.size(), 3u);
+  }
+  EXPECT_THROW(choose_cluster_count(Features{}, 3), InvalidArgument);
+
+  const SegmentOptions automatic = {.kmeans = {.clusters = 3}, .auto_clusters = true};
+  const Segmentation smooth = segment(make_example(ExampleShape::Torus, {.levels = 4, .roughness = 0}).mesh, automatic);
+  for (const LevelSegmentation& L : smooth.levels) {
+    if (L.mesh.num_vertices() < 100) continue;  // the torus's 32-vertex base: see Roughness.NormalRoughnessIsAbsolute
+    EXPECT_EQ(L.cluster_choice.clusters, 1) << L.level;
+    EXPECT_EQ(L.clustering.count, 1) << L.level;
+    EXPECT_EQ(L.merged.regions.count, 1) << L.level;
+  }
+  const Segmentation rough = segment(make_example(ExampleShape::Torus, {.levels = 4, .roughness = 0.5}).mesh, automatic);
+  for (const LevelSegmentation& L : rough.levels) {
+    if (L.mesh.num_vertices() >= 100) {
+      EXPECT_GE(L.cluster_choice.clusters, 2) << L.level;
+    }
+  }
+}

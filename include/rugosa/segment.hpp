@@ -41,6 +41,11 @@ struct SegmentOptions {
   std::vector<Measure> features = {Measure::LogNorm, Measure::AngleHalf};
   std::vector<double> weights;  ///< one per feature (default 1 each)
   KMeansOptions kmeans;
+  /// true: the number of K-means classes of each level comes from the data, up to kmeans.clusters: 1 where the
+  /// absolute scale finds nothing rough (under 1% of the vertices above rough_above), else the K from 2 of least
+  /// BIC of a Gaussian mixture of the features (choose_cluster_count(); LevelSegmentation::cluster_choice).
+  /// false: kmeans.clusters.
+  bool auto_clusters = false;
   MergeOptions merge;
   MergeDescriptor merge_descriptor = MergeDescriptor::Roughness;
   RoughnessOptions roughness;
@@ -63,6 +68,7 @@ struct LevelSegmentation {
   std::vector<Measure> measures;     ///< the features, then the other kept measures
   std::vector<std::vector<double>> measure_values;  ///< [measure][v]: raw per-vertex values on M^j
   Clustering clustering;
+  ClusterCountChoice cluster_choice;  ///< with SegmentOptions::auto_clusters: the BIC of each K and the K chosen
   Regions grown;                     ///< after region growing
   MergeResult merged;                ///< after merging: the final regions
   double seconds_features = 0, seconds_kmeans = 0, seconds_growing = 0, seconds_merging = 0;

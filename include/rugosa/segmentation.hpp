@@ -45,6 +45,19 @@ struct Clustering {
 /// \throw InvalidArgument for clusters < 1 or an empty feature set.
 Clustering kmeans(const Features& features, const KMeansOptions& options = {});
 
+/// The number of classes the features support, by the Bayesian information criterion of Gaussian mixtures.
+struct ClusterCountChoice {
+  int clusters = 1;          ///< the K of least BIC
+  std::vector<double> bic;   ///< bic[K-1] for K = 1..max_clusters: -2 ln L + p ln n, p = K (2 d + 1) - 1
+};
+
+/// Fits a Gaussian mixture with diagonal covariances for each K in 1..max_clusters (started from kmeans() with
+/// `seed`, then EM; variances floored at 1e-4 of the features' own) and picks the K of least BIC (Schwarz 1978): a
+/// distribution with one mode gets one class. At most 100,000 vertices take part (every n / 100,000-th in the order
+/// kmeans() sorts them, so the vertex numbering does not matter). \throw InvalidArgument for max_clusters < 1 or
+/// an empty feature set.
+ClusterCountChoice choose_cluster_count(const Features& features, int max_clusters = 3, std::uint64_t seed = 1);
+
 /// Faces labelled by connected regions.
 struct Regions {
   std::vector<int> face_region;  ///< #F region ids in 0..count-1, numbered by first face
