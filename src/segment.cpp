@@ -103,7 +103,9 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
   // The absolute roughness compares each level with the smooth surface through the coarser one.
   WaveletDecomposition smooth;
   if (needs_smooth_analysis(options)) {
-    smooth = LiftingTransform(s.hierarchy, {.predict = Prediction::Zorin}).analyze(level_ordered_positions(s.hierarchy, mesh), false);
+    smooth = LiftingTransform(s.hierarchy, {.predict = Prediction::Zorin})
+                 .analyze(level_ordered_positions(s.hierarchy, mesh), false);
+    smooth.approximations = {};  // normal_roughness() reads its details only
     ropt.smooth_analysis = &smooth;
   }
   ropt.keep_edge_values = false;  // only the vertex values make features
@@ -145,6 +147,7 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
       if (std::find(levels.begin() + i + 1, levels.end(), j) == levels.end()) {  // the last use of level j
         d.coefficients[j] = std::vector<Vec3>();
         d.approximations[j] = std::vector<Vec3>();
+        if (!smooth.coefficients.empty()) smooth.coefficients[j] = std::vector<Vec3>();
       }
       L.mesh = std::move(r.mesh);
       topo = std::move(r.topology);
