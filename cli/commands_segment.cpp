@@ -85,12 +85,17 @@ void run_segment(const SegmentSettings& s) {
   std::optional<RemeshResult> remeshed;
   double seconds_remesh = 0;
   bool remesh = s.remesh || s.force_remesh;
-  if (s.remesh && !s.force_remesh && validate(file.mesh).manifold()) {
-    // A mesh that already has levels is segmented as it is: remeshing would only blur it.
-    const SubdivisionHierarchy h = recover_hierarchy(file.mesh, {.check_manifold = false});
-    if (h.depth() > 0) {
+  if (s.remesh && !s.force_remesh) {
+    // A mesh that already has levels is segmented as it is: remeshing would only blur it. A mesh recovery
+    // refuses is left to the remeshing, whose message names the file.
+    int levels = 0;
+    try {
+      levels = recover_hierarchy(file.mesh).depth();
+    } catch (const MeshError&) {
+    }
+    if (levels > 0) {
       std::fprintf(stderr, "rugosa: %s is already semi-regular (%d subdivision levels): segmenting it as it is "
-                           "(--force-remesh remeshes it anyway)\n", s.mesh.c_str(), h.depth());
+                           "(--force-remesh remeshes it anyway)\n", s.mesh.c_str(), levels);
       remesh = false;
     }
   }
@@ -242,8 +247,10 @@ void run_segment(const SegmentSettings& s) {
           absolute_it == L.measures.end() ? nullptr : &L.measure_values[absolute_it - L.measures.begin()];
       for (Index f = 0; f < L.mesh.num_faces(); ++f) {
         const int r = L.merged.regions.face_region[f];
+        const double face = face_area(L.mesh, f);
         ++faces[r];
-        area[r] += face_area(L.mesh, f);
+        area[r] += face;
+        total_area += face;
         int rough_corners = 0;
         for (Index v : L.mesh.triangles[f]) {
           rough_corners += K > 1 && L.clustering.label[v] == K - 1;
@@ -251,8 +258,7 @@ void run_segment(const SegmentSettings& s) {
           if (absolute_values) absolute[r] += (*absolute_values)[v] / 3.0;
           ++votes[std::size_t(r) * K + std::clamp(L.clustering.label[v], 0, K - 1)];
         }
-        total_area += face_area(L.mesh, f);
-        if (rough_corners >= 2) rough_area += face_area(L.mesh, f);
+        if (rough_corners >= 2) rough_area += face;
       }
       nlohmann::ordered_json regions = nlohmann::ordered_json::array();
       for (int r = 0; r < R; ++r) {

@@ -32,12 +32,16 @@ Histogram histogram(const std::vector<double>& v, bool unit_range) {
   return h;
 }
 
+Vec3 up_vector(const std::string& up) {
+  const std::string u = up_axis(up);
+  Vec3 v = Vec3::Zero();
+  v[u.size() == 2 && u[1] == 'X' ? 0 : u.size() == 2 && u[1] == 'Z' ? 2 : 1] = u[0] == '-' ? -1 : 1;
+  return v;
+}
+
 RenderOptions snapshot_view(const TriangleMesh& mesh, const std::string& up, const std::vector<double>& view) {
-  const double sign = up.size() == 2 && up[0] == '-' ? -1 : 1;
-  const int axis = up.size() == 2 && (up[1] == 'X' || up[1] == 'x') ? 0 : up.size() == 2 && (up[1] == 'Z' || up[1] == 'z') ? 2 : 1;
   RenderOptions o;
-  o.up = Vec3::Zero();
-  o.up[axis] = sign;
+  o.up = up_vector(up);
   o.front = front_of(mesh, o.up);
   o.yaw = (view.size() > 0 ? view[0] : 0) * M_PI / 180;
   o.pitch = (view.size() > 1 ? view[1] : 0) * M_PI / 180;

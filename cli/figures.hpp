@@ -11,6 +11,9 @@
 
 namespace rugosa::cli {
 
+/// The unit vector of an up axis as --up gives it ("+Y", "-x", ...).
+Vec3 up_vector(const std::string& up);
+
 /// The snapshots' camera: `mesh` upright along `up` ("+Y", "-X", ...), seen from its front (front_of()) turned by
 /// `view` = yaw, pitch[, roll] in degrees.
 RenderOptions snapshot_view(const TriangleMesh& mesh, const std::string& up, const std::vector<double>& view);

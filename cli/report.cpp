@@ -96,10 +96,11 @@ const char* description_of(const std::string& measure) {
 struct Entry {
   Json meta;
   std::string blob;  // base64
+  Vec3 front;        // of the mesh standing along the viewer's up axis (front_of())
 };
 
 // One mesh of the folder as a report entry: geometry, labels (palette from the face colours), classes, measures.
-Entry make_entry(const std::filesystem::path& path, const std::string& key, Json meta) {
+Entry make_entry(const std::filesystem::path& path, const std::string& key, Json meta, const Vec3& up) {
   const MeshFile file = read_mesh(path, {.attributes = true});
   const TriangleMesh& m = file.mesh;
   const MeshAttributes& a = file.attributes;
@@ -152,7 +153,7 @@ Entry make_entry(const std::filesystem::path& path, const std::string& key, Json
   meta["classes"] = classes;
   meta["measures"] = measures;
   meta["blob"] = "rugosa-blob-" + key;
-  return {std::move(meta), base64(bytes)};
+  return {std::move(meta), base64(bytes), front_of(m, up)};
 }
 
 }  // namespace
@@ -184,6 +185,7 @@ std::filesystem::path write_report(const std::filesystem::path& dir, const Repor
     throw InputError(summary_path.string(), "", "no 'levels': not written by `rugosa segment`");
 
   summary["viewer"] = {{"up", options.up}};
+  const Vec3 up = up_vector(options.up);
   std::vector<Entry> entries;
   for (const Json& l : summary["levels"]) {
     if (!l.contains("level") || !l["level"].is_number_integer())
@@ -193,8 +195,12 @@ std::filesystem::path write_report(const std::filesystem::path& dir, const Repor
         make_entry(dir / fmt::format("level{}", j) / "mesh.ply", fmt::format("level{}", j),
                    {{"key", fmt::format("level{}", j)},
                     {"title", fmt::format("level {} ({})", j, count_of(l.value("faces", 0u), "face"))},
-                    {"level", j}}));
+                    {"level", j}},
+                   up));
   }
+  // The front the snapshots take for this up axis, from the finest level (the viewer's Front button).
+  const Vec3 front = entries.back().front;
+  summary["viewer"]["front"] = {front.x(), front.y(), front.z()};
   // The full-resolution meshes coloured by one level: the input; or, for a --remesh run, the remeshed copy and
   // the user's original. Those over the size limit are named on the page instead.
   const int colored_by = summary.contains("parameters") ? summary["parameters"].value("color_level", -1) : -1;
@@ -224,14 +230,10 @@ std::filesystem::path write_report(const std::filesystem::path& dir, const Repor
         {{"key", c.key},
          {"title", fmt::format("{} ({}), by level {}", c.key, count_of(c.faces, "face"), colored_by)},
          {"level", -1},
-         {"colored_by", colored_by}}));
+         {"colored_by", colored_by}},
+        up));
   }
   summary["viewer"]["left_out"] = left_out;
-  // The front the snapshots take for this up axis, from the finest level (the viewer's Front button).
-  const int finest = summary["levels"].back().value("level", 0);
-  const Vec3 up = snapshot_view({}, options.up, {}).up;
-  const Vec3 front = front_of(read_mesh(dir / fmt::format("level{}", finest) / "mesh.ply").mesh, up);
-  summary["viewer"]["front"] = {front.x(), front.y(), front.z()};
 
   std::string data = "<script type=\"application/json\" id=\"rugosa-summary\">" + script_json(summary) + "</script>\n";
   Json metas = Json::array();

@@ -155,15 +155,9 @@ std::vector<double> distance_to(const TriangleMesh& m, const MeshTopology& t, co
 
 // The area-weighted mean distance of face centroids to the area-weighted centroid of the surface.
 double average_radius(const TriangleMesh& m, const std::vector<double>& area, double total) {
-  auto centroid_of = [&](Index f) {
-    const Triangle& tri = m.triangles[f];
-    return Vec3((m.positions[tri[0]] + m.positions[tri[1]] + m.positions[tri[2]]) / 3.0);
-  };
-  Vec3 centre = Vec3::Zero();
-  for (Index f = 0; f < m.num_faces(); ++f) centre += area[f] * centroid_of(f);
-  centre /= total;
+  const Vec3 centre = surface_centroid(m);
   double radius = 0;
-  for (Index f = 0; f < m.num_faces(); ++f) radius += area[f] * (centroid_of(f) - centre).norm();
+  for (Index f = 0; f < m.num_faces(); ++f) radius += area[f] * (face_centroid(m, f) - centre).norm();
   return radius / total;
 }
 

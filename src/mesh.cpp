@@ -23,6 +23,23 @@ double face_area(const TriangleMesh& mesh, Index f) {
   return 0.5 * (mesh.positions[t[1]] - a).cross(mesh.positions[t[2]] - a).norm();
 }
 
+Vec3 face_centroid(const TriangleMesh& mesh, Index f) {
+  const Triangle& t = mesh.triangles[f];
+  return (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.0;
+}
+
+Vec3 surface_centroid(const TriangleMesh& mesh, double* area) {
+  Vec3 sum = Vec3::Zero();
+  double total = 0;
+  for (Index f = 0; f < mesh.num_faces(); ++f) {
+    const double a = face_area(mesh, f);
+    sum += a * face_centroid(mesh, f);
+    total += a;
+  }
+  if (area) *area = total;
+  return total > 0 ? Vec3(sum / total) : Vec3::Zero();
+}
+
 Vec3 face_normal(const TriangleMesh& mesh, Index f) {
   const Triangle& t = mesh.triangles[f];
   const Vec3& a = mesh.positions[t[0]];

@@ -23,17 +23,10 @@ Vec3 front_of(const TriangleMesh& mesh, const Vec3& up) {
   if (mesh.num_faces() == 0 || !(box.diagonal() > 0)) return front_for_up(up);
   const int a = (along + 1) % 3, b = (along + 2) % 3;
   const Vec3 size = box.max - box.min, middle = 0.5 * (box.min + box.max);
-  Vec3 centroid = Vec3::Zero();
   double area = 0;
-  for (Index f = 0; f < mesh.num_faces(); ++f) {
-    const Triangle& t = mesh.triangles[f];
-    const double w = face_area(mesh, f);
-    centroid += w * (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.0;
-    area += w;
-  }
-  Vec3 front = Vec3::Zero();
+  const Vec3 centroid = surface_centroid(mesh, &area);
   if (!(area > 0)) return front_for_up(up);
-  centroid /= area;
+  Vec3 front = Vec3::Zero();
   auto asymmetry = [&](int axis) { return size[axis] > 0 ? (centroid[axis] - middle[axis]) / size[axis] : 0.0; };
   const int depth = std::abs(asymmetry(a)) >= std::abs(asymmetry(b)) ? a : b;
   front[depth] = asymmetry(depth) < 0 ? -1 : 1;

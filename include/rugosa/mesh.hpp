@@ -44,6 +44,13 @@ BoundingBox bounding_box(const TriangleMesh& mesh);
 /// Area of face `f`.
 double face_area(const TriangleMesh& mesh, Index f);
 
+/// Centroid of face `f` (the mean of its corners).
+Vec3 face_centroid(const TriangleMesh& mesh, Index f);
+
+/// The centroid of the surface: face centroids weighted by area, summed in face order. `area`, when given,
+/// receives the total area; the centroid is zero when that is not positive.
+Vec3 surface_centroid(const TriangleMesh& mesh, double* area = nullptr);
+
 /// Unit normal of face `f` (zero for a degenerate face).
 Vec3 face_normal(const TriangleMesh& mesh, Index f);
 
