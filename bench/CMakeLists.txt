@@ -50,3 +50,9 @@ if(CGAL_FOUND)
   # CGAL's headers trip GCC 12's maybe-uninitialized analysis (as in src/remesh.cpp).
   target_compile_options(bench_remesh PRIVATE -Wno-maybe-uninitialized)
 endif()
+
+if(CGAL_FOUND)
+  add_executable(make_scan_like make_scan_like.cpp)
+  target_link_libraries(make_scan_like PRIVATE CGAL::CGAL)
+  target_compile_options(make_scan_like PRIVATE -Wno-maybe-uninitialized)
+endif()

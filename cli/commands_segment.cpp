@@ -39,9 +39,9 @@ struct SegmentSettings {
   double threshold = -1;
   bool auto_threshold = false, snapshots = false, report = false, remesh = false, overwrite = false, triangulate = false,
        force_remesh = false;
-  int remesh_levels = 4;
-  std::size_t base_faces = 0;
-  std::size_t max_faces = RemeshOptions{}.max_faces;
+  RemeshFlags remesh_flags;
+  std::string remeshed;  // --remeshed FILE: an earlier remeshing of the mesh
+  bool features_given = false;
   std::string up = "+Y";  // of the report's viewer
   std::vector<double> view = kDefaultView;  // yaw, pitch[, roll] in degrees
 };
@@ -84,6 +84,8 @@ void run_segment(const SegmentSettings& s) {
   // Without, segment() checks that the mesh is manifold, on the half-edges its hierarchy recovery builds.
   std::optional<RemeshResult> remeshed;
   double seconds_remesh = 0;
+  if (!s.remeshed.empty() && (s.remesh || s.force_remesh))
+    throw InvalidArgument("--remeshed and --remesh: --remeshed reuses a remeshing, --remesh makes one; give one");
   bool remesh = s.remesh || s.force_remesh;
   if (s.remesh && !s.force_remesh) {
     // A mesh that already has levels is segmented as it is: remeshing would only blur it. A mesh recovery
@@ -101,16 +103,21 @@ void run_segment(const SegmentSettings& s) {
   }
   if (remesh) {
     const auto t0 = std::chrono::steady_clock::now();
-    remeshed = remesh_with_progress(
-        file, s.mesh, {.levels = s.remesh_levels, .base_faces = s.base_faces, .max_faces = s.max_faces});
+    const TriangleMesh input = remesh_input(file, s.mesh, s.remesh_flags);
+    remeshed = remesh_with_progress(input, file, s.mesh, s.remesh_flags.options());
     seconds_remesh = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  } else if (!s.remeshed.empty()) {
+    remeshed = reuse_remeshing(file.mesh, s.remeshed, s.triangulate);
   }
   const TriangleMesh& mesh = remeshed ? remeshed->mesh : file.mesh;
   SegmentOptions o;
   o.lifting.predict = parse_prediction(s.predict);
   o.lifting.update = parse_update(s.update);
   o.features.clear();
-  for (const auto& f : s.features) o.features.push_back(parse_measure(f));
+  // On a remeshing the details lie along the normal, so the polar angle says nothing: by default, the norm alone.
+  if (remeshed && !s.features_given) o.features.push_back(Measure::LogNorm);
+  else
+    for (const auto& f : s.features) o.features.push_back(parse_measure(f));
   o.weights = s.weights;
   o.auto_clusters = s.clusters == "auto";
   o.kmeans.clusters = o.auto_clusters ? 3 : std::stoi(s.clusters);  // auto: K from 1 to 3
@@ -148,7 +155,9 @@ void run_segment(const SegmentSettings& s) {
   }
   const int J = seg.hierarchy.depth();
   // The report's recovered depth is the one segment() found: no second recovery.
-  const nlohmann::ordered_json remesh_json = remeshed ? remesh_report(file.mesh, *remeshed, s.remesh_levels, J) : nullptr;
+  const nlohmann::ordered_json remesh_json = remeshed ? remesh_report(file.mesh, *remeshed, J) : nullptr;
+  if (remeshed && !remesh_json["missed_targets"].empty())
+    check_targets(remesh_json, s.remeshed.empty() ? s.mesh : s.remeshed, s.remesh_flags);
   int color_level = s.color_level >= 0 ? s.color_level : std::max(0, J - 2);
   bool have_color_level = false;
   for (const auto& L : seg.levels) have_color_level |= L.level == color_level;
@@ -373,7 +382,9 @@ void add_segment_command(CLI::App& app) {
   cmd->add_option("--regions", s->regions, "Target number of regions after merging")->default_val(10)->check(CLI::Range(1, 1 << 30));
   cmd->add_option("--level", s->level, "Analysis level to segment (0 = base) or all")->default_val("all");
   cmd->add_option("--features", s->features, "Per-vertex features (norm log_norm angle_half angle_full kmin kmax "
-                                             "curvature_deviation smoothing_difference normal_roughness)")
+                                             "curvature_deviation smoothing_difference normal_roughness; default "
+                                             "log_norm,angle_half, and log_norm alone on a remeshing, whose details "
+                                             "lie along the normal)")
       ->delimiter(',');
   cmd->add_option("--weights", s->weights, "One weight per feature")->delimiter(',');
   cmd->add_option("--predict", s->predict, "Prediction of the analysis")
@@ -405,15 +416,16 @@ void add_segment_command(CLI::App& app) {
                 "Segment a semi-regular remeshing (see rugosa remesh) and carry the labels back to this mesh (the "
                 "original); a mesh that is already semi-regular is segmented as it is");
   cmd->add_flag("--force-remesh", s->force_remesh, "--remesh even a mesh that is already semi-regular");
-  cmd->add_option("--remesh-levels", s->remesh_levels, "Levels of the remeshing")->default_val(4)->check(CLI::Range(1, 8));
-  cmd->add_option("--base-faces", s->base_faces,
-                  "Faces of the remeshing's base mesh (default: input faces / 16 within --max-faces, doubled "
-                  "until the Hausdorff distance is at most 0.5% of the diagonal)");
-  cmd->add_option("--max-faces", s->max_faces, "Most faces of the remeshing (see rugosa remesh --max-faces)")
-      ->default_val(RemeshOptions{}.max_faces)
-      ->check(CLI::Range(std::size_t{1}, kMaxRemeshFaces));
+  add_remesh_flags(cmd, s->remesh_flags, "remesh-");
+  cmd->add_option("--remeshed", s->remeshed,
+                  "Segment this earlier remeshing of the mesh (from rugosa remesh, or remeshed.ply of an earlier "
+                  "segment --remesh) instead of remeshing again; the labels come back to the mesh as with --remesh")
+      ->check(CLI::ExistingFile);
   add_view_options(cmd, s->up, s->view);
-  cmd->callback([s] { run_segment(*s); });
+  cmd->callback([s, cmd] {
+    s->features_given = cmd->count("--features") > 0;
+    run_segment(*s);
+  });
 }
 
 }  // namespace rugosa::cli

@@ -1,7 +1,9 @@
 // rugosa: command-line entry. Library exceptions are caught here only.
-// Exit codes: 0 success, 2 bad input or usage (one line on stderr), 1 internal error.
+// Exit codes: 0 success, 2 bad input or usage (one line on stderr), 3 a remeshing that misses its targets with
+// --strict, 1 internal error.
 
 #include "commands.hpp"
+#include "remesh_report.hpp"
 
 #include <rugosa/errors.hpp>
 #include <rugosa/io.hpp>
@@ -50,6 +52,9 @@ int main(int argc, char** argv) {
   } catch (const rugosa::InvalidArgument& e) {
     fmt::print(stderr, "rugosa: error: {}\n", e.what());
     return 2;
+  } catch (const rugosa::cli::TargetsMissed& e) {
+    fmt::print(stderr, "rugosa: error: {}\n", e.what());
+    return 3;
   } catch (const std::bad_alloc&) {
     fmt::print(stderr, "rugosa: error: out of memory\n");
     return 1;

@@ -1,7 +1,10 @@
 // Semi-regular remeshing: the base mesh, the attempts, the quality report and label transfer (the rounds of
 // splitting are in remesh_levels.cpp, the surface queries in remesh_surface.cpp).
-//   Garland & Heckbert, "Surface simplification using quadric error metrics", SIGGRAPH 1997 (the base mesh, by
-//     CGAL's Surface_mesh_simplification, which keeps the topology through the link condition);
+//   Lindstrom & Turk, "Fast and memory efficient polygonal simplification", IEEE Vis 1998, and CGAL's
+//     Surface_mesh_simplification (the base by edge collapse, shortest edge first; the link condition keeps
+//     the topology);
+//   Botsch & Kobbelt, "A remeshing approach to multiresolution modeling", SGP 2004 (the base's isotropic
+//     relaxation: valence flips and tangential smoothing, projected back onto the input);
 //   Cignoni, Rocchini & Scopigno, "Metro: measuring error on simplified surfaces", CGF 1998 (the two-sided
 //     sampled distance, as CGAL's approximate_Hausdorff_distance also computes it).
 
@@ -9,6 +12,8 @@
 #include "remesh_internal.hpp"
 
 #include <rugosa/errors.hpp>
+#include <rugosa/hierarchy.hpp>
+#include <rugosa/lifting.hpp>
 #include <rugosa/remesh.hpp>
 #include <rugosa/roughness.hpp>
 #include <rugosa/topology.hpp>
@@ -19,12 +24,15 @@
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Bounded_normal_change_filter.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Constrained_placement.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_stop_predicate.h>
-#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/GarlandHeckbert_plane_policies.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Edge_length_cost.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Midpoint_placement.h>
+#include <CGAL/Surface_mesh_simplification/Edge_collapse_visitor_base.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <set>
 #include <unordered_map>
@@ -44,11 +52,102 @@ using Point = K::Point_3;
 Point to_point(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 Vec3 to_vec(const Point& p) { return {p.x(), p.y(), p.z()}; }
 
-// Topology-preserving quadric edge collapse down to about `faces` faces. Edges between two input vertices marked
-// in `keep` (if not empty) are not collapsed and their ends stay where they are; `kept` (when given) gets one flag
-// per output vertex: it is a marked input vertex.
-TriangleMesh decimate(const TriangleMesh& input, std::size_t faces, const std::vector<std::uint8_t>& keep = {},
-                      std::vector<std::uint8_t>* kept = nullptr) {
+// A collapse is made only where none of the faces it leaves around its new point turns over (CGAL's
+// Bounded_normal_change_filter) and where the new point and the centroids of those faces stay within
+// `tolerance` of the input: shortest-edge-first alone would flatten thin parts (an elephant's tusks) that are
+// narrower than the base's edges, which no level can bring back. On a curved surface this also keeps the base
+// from getting coarser than the tolerance allows (measured better than a tolerance relative to each face's
+// size, docs/design.md), and the automatic levels then get fewer.
+// Which input vertices each vertex of the decimated mesh stands for: linked lists, merged on every collapse.
+struct Represented {
+  std::vector<Index> head, next, tail;
+  explicit Represented(Index n) : head(n), next(n, kInvalidIndex), tail(n) {
+    for (Index v = 0; v < n; ++v) head[v] = tail[v] = v;
+  }
+  void merge(Index into, Index from) {  // from's list after into's
+    if (into == from || head[from] == kInvalidIndex) return;
+    if (head[into] == kInvalidIndex) {
+      head[into] = head[from], tail[into] = tail[from];
+    } else {
+      next[tail[into]] = head[from];
+      tail[into] = tail[from];
+    }
+    head[from] = tail[from] = kInvalidIndex;
+  }
+};
+
+// Input vertex p is near enough to face (a, b, c).
+bool faithful_to(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, double tolerance) {
+  return (detail::closest_on_triangle(p, a, b, c) - p).squaredNorm() <= tolerance * tolerance;
+}
+
+template <class Inner>
+struct StayNearFilter {
+  Inner inner;
+  const Surface* surface;
+  double tolerance;
+  const std::vector<Vec3>* input;
+  const std::vector<Index>* face_at;  // per input vertex, a face that uses it
+  const Represented* represented;
+  template <class Profile>
+  boost::optional<typename Profile::Point> operator()(const Profile& profile,
+                                                      boost::optional<typename Profile::Point> op) const {
+    op = inner(profile, op);
+    if (!op || !std::isfinite(tolerance)) return op;
+    const Vec3 q = to_vec(*op);
+    // A face of the input at one of the edge's ends: where the closest points are, to start the searches from.
+    const Index hint = (*face_at)[profile.v0().idx()];
+    if (!near_surface(q, hint)) return {};
+    const auto& vpm = profile.vertex_point_map();
+    const auto& triangles = profile.triangles();
+    thread_local std::vector<std::array<Vec3, 3>> star;
+    star.clear();
+    auto it = triangles.begin();
+    if (profile.left_face_exists()) ++it;
+    if (profile.right_face_exists()) ++it;
+    for (; it != triangles.end(); ++it) {  // v1 is the vertex placed at op
+      const Vec3 a = to_vec(get(vpm, it->v0)), c = to_vec(get(vpm, it->v2));
+      if (!near_surface((a + q + c) / 3.0, hint)) return {};
+      star.push_back({a, q, c});
+    }
+    // Every input vertex the two ends stand for must stay near the faces around the new point: a tip flattened
+    // one collapse at a time, each near the last, is caught here.
+    if (star.empty()) return op;
+    for (const auto v : {profile.v0(), profile.v1()})
+      for (Index i = represented->head[v.idx()]; i != kInvalidIndex; i = represented->next[i]) {
+        const Vec3& p = (*input)[i];
+        if ((p - q).squaredNorm() <= tolerance * tolerance) continue;  // q is a corner of every face of the star
+        if (std::none_of(star.begin(), star.end(),
+                         [&](const auto& t) { return faithful_to(p, t[0], t[1], t[2], tolerance); }))
+          return {};
+      }
+    return op;
+  }
+  bool near_surface(const Vec3& x, Index hint) const {
+    return (surface->closest(x, hint).point - x).squaredNorm() <= tolerance * tolerance;
+  }
+};
+
+// Merges the lists of the two ends of each collapsed edge into the survivor's.
+struct MergeRepresented : CGAL::Surface_mesh_simplification::Edge_collapse_visitor_base<CGAL::Surface_mesh<Point>> {
+  Represented* represented;
+  explicit MergeRepresented(Represented* r) : represented(r) {}
+  template <class Profile, class Vertex>
+  void OnCollapsed(const Profile& profile, Vertex v) {
+    represented->merge(static_cast<Index>(v.idx()), static_cast<Index>(profile.v0().idx()));
+    represented->merge(static_cast<Index>(v.idx()), static_cast<Index>(profile.v1().idx()));
+  }
+};
+
+// Topology-preserving edge collapse, shortest edge first at its midpoint, down to about `faces` faces: the
+// survivors' edges come out of even length over the whole surface (a quadric cost keeps small triangles where
+// the surface bends, which the levels would pass on to the finest one), except where StayNearFilter refuses.
+// Edges between two input vertices marked in `keep` (if not empty) are not collapsed and their ends stay where
+// they are; `kept` (when given) gets one flag per output vertex: it is a marked input vertex. `points` (when
+// given) gets, per output vertex, the input vertices it stands for (Represented).
+TriangleMesh decimate(const TriangleMesh& input, const Surface& surface, double tolerance, std::size_t faces,
+                      const std::vector<std::uint8_t>& keep = {}, std::vector<std::uint8_t>* kept = nullptr,
+                      std::vector<std::vector<Index>>* points = nullptr) {
   using SurfaceMesh = CGAL::Surface_mesh<Point>;
   namespace SMS = CGAL::Surface_mesh_simplification;
   SurfaceMesh sm;
@@ -58,28 +157,43 @@ TriangleMesh decimate(const TriangleMesh& input, std::size_t faces, const std::v
   for (const Triangle& t : input.triangles)
     if (sm.add_face(vid[t[0]], vid[t[1]], vid[t[2]]) == SurfaceMesh::null_face())
       throw MeshError("a face cannot join the surface (inconsistent orientation or non-manifold)");
+  Represented represented(input.num_vertices());
   if (faces < input.num_faces()) {
     SMS::Count_stop_predicate<SurfaceMesh> stop(faces * 3 / 2);
-    SMS::GarlandHeckbert_plane_policies<SurfaceMesh, K> policies(sm);
+    const SMS::Edge_length_cost<SurfaceMesh> cost;
+    const SMS::Midpoint_placement<SurfaceMesh> midpoint;
+    std::vector<Index> face_at(input.num_vertices(), kInvalidIndex);
+    for (Index f = 0; f < input.num_faces(); ++f)
+      for (Index v : input.triangles[f]) face_at[v] = f;
+    const StayNearFilter<SMS::Bounded_normal_change_filter<>> filter{{}, &surface, tolerance, &input.positions,
+                                                                     &face_at, &represented};
+    MergeRepresented visitor(&represented);
     if (keep.empty()) {
-      SMS::edge_collapse(sm, stop,
-                         CGAL::parameters::get_cost(policies.get_cost())
-                             .get_placement(policies.get_placement())
-                             .filter(SMS::Bounded_normal_change_filter<>()));
+      SMS::edge_collapse(
+          sm, stop, CGAL::parameters::get_cost(cost).get_placement(midpoint).filter(filter).visitor(visitor));
     } else {
       auto constrained = sm.add_property_map<SurfaceMesh::Edge_index, bool>("e:kept", false).first;
       for (const auto e : sm.edges()) constrained[e] = keep[sm.vertex(e, 0).idx()] && keep[sm.vertex(e, 1).idx()];
-      using Placement = std::remove_cvref_t<decltype(policies.get_placement())>;
-      const SMS::Constrained_placement<Placement, decltype(constrained)> placement(constrained,
-                                                                                   policies.get_placement());
+      const SMS::Constrained_placement<SMS::Midpoint_placement<SurfaceMesh>, decltype(constrained)> placement(
+          constrained, midpoint);
       SMS::edge_collapse(sm, stop,
-                         CGAL::parameters::get_cost(policies.get_cost())
+                         CGAL::parameters::get_cost(cost)
                              .get_placement(placement)
                              .edge_is_constrained_map(constrained)
-                             .filter(SMS::Bounded_normal_change_filter<>()));
+                             .filter(filter)
+                             .visitor(visitor));
     }
   }
+  // The lists go along with their vertices through the garbage collection, which renumbers them.
+  auto lists = sm.add_property_map<SurfaceMesh::Vertex_index, std::vector<Index>>("v:points").first;
+  if (points)
+    for (const auto v : sm.vertices())
+      for (Index i = represented.head[v.idx()]; i != kInvalidIndex; i = represented.next[i]) lists[v].push_back(i);
   sm.collect_garbage();
+  if (points) {
+    points->clear();
+    for (const auto v : sm.vertices()) points->push_back(std::move(lists[v]));
+  }
   if (kept) {
     // By position: a collapse can leave the other vertex of an edge at a kept vertex's point.
     std::set<std::array<double, 3>> kept_points;
@@ -273,6 +387,136 @@ void repair_folding_base_faces(TriangleMesh& base, const Surface& surface, int l
   }
 }
 
+// The input vertices each base vertex stands for (from the decimation), and the tolerance they were kept
+// within: a flip or a move must leave each of them that was within tolerance of the faces it changes within
+// tolerance of the faces that replace them.
+struct Faithful {
+  const std::vector<std::vector<Index>>* points = nullptr;
+  const std::vector<Vec3>* input = nullptr;
+  double tolerance = 0;
+  bool empty() const { return points == nullptr; }
+  bool within(Index i, const std::vector<Vec3>& x, const std::vector<Triangle>& faces) const {
+    return std::any_of(faces.begin(), faces.end(), [&](const Triangle& t) {
+      return faithful_to((*input)[i], x[t[0]], x[t[1]], x[t[2]], tolerance);
+    });
+  }
+  // The points of `vertices` near `before` (at positions x) are near `after` (at the same positions).
+  bool keeps(std::initializer_list<Index> vertices, std::vector<Triangle> before, std::vector<Triangle> after,
+             const std::vector<Vec3>& x) const {
+    return keeps_between(vertices, before, x, after, x);
+  }
+  // The points of `vertices` near `faces` (at positions x), into `out`.
+  void near(const std::vector<Index>& vertices, const std::vector<Triangle>& faces, const std::vector<Vec3>& x,
+            std::vector<Index>& out) const {
+    out.clear();
+    if (empty()) return;
+    for (Index v : vertices)
+      if (v < points->size())
+        for (Index i : (*points)[v])
+          if (within(i, x, faces)) out.push_back(i);
+  }
+  // Every one of `input_vertices` is near `faces` (at positions x).
+  bool all_near(const std::vector<Index>& input_vertices, const std::vector<Triangle>& faces,
+                const std::vector<Vec3>& x) const {
+    return std::all_of(input_vertices.begin(), input_vertices.end(),
+                       [&](Index i) { return within(i, x, faces); });
+  }
+  template <class Vertices>
+  bool keeps_between(const Vertices& vertices, const std::vector<Triangle>& before, const std::vector<Vec3>& xb,
+                     const std::vector<Triangle>& after, const std::vector<Vec3>& xa) const {
+    if (empty()) return true;
+    for (Index v : vertices) {
+      if (v >= points->size()) continue;  // a vertex the repair added
+      for (Index i : (*points)[v]) {
+        if (within(i, xb, before) && !within(i, xa, after)) return false;
+      }
+    }
+    return true;
+  }
+};
+
+// Isotropic relaxation of the base (Botsch & Kobbelt's loop without its splits and collapses: the decimation set
+// the size), a few rounds of: flips that bring the valences nearer 6 (4 on a boundary) where the two faces are
+// nearly coplanar (so that a crease stays an edge), then each interior vertex to its neighbours' centroid within
+// its tangent plane, back onto the input. A move or a flip that makes a face fold (base_face_folds(), or turn
+// from its own normal before) or takes the faces away from input vertices they were faithful to (Faithful) is
+// not made. Vertices flagged in `fixed` stay where they are.
+void relax_base(TriangleMesh& base, const Surface& surface, int levels, const std::vector<std::uint8_t>& fixed,
+                const Faithful& faithful) {
+  constexpr int kRounds = 6;
+  constexpr double kCoplanar = 0.866;  // flips only between faces within 30 degrees of each other
+  auto bad = [&](const Triangle& t) { return base_face_folds(levels, kLookAhead, base.positions, t, surface); };
+  std::vector<Vec3>& x = base.positions;
+  for (int round = 0; round < kRounds; ++round) {
+    const MeshTopology topo = build_topology(base);
+    std::vector<int> valence(x.size(), 0);
+    std::vector<std::uint8_t> rim(x.size(), 0);
+    for (Index e = 0; e < topo.num_edges(); ++e) {
+      ++valence[topo.edges[e][0]], ++valence[topo.edges[e][1]];
+      if (topo.is_boundary_edge(e)) rim[topo.edges[e][0]] = rim[topo.edges[e][1]] = 1;
+    }
+    {
+      BaseEdit edit(base);
+      auto deviation = [&](Index v, int change) { return std::abs(valence[v] + change - (rim[v] ? 4 : 6)); };
+      for (Index f = 0; f < base.num_faces(); ++f) {
+        for (int k = 0; k < 3; ++k) {
+          const Triangle t = base.triangles[f];
+          const Index a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
+          const Index g = edit.across(a, b);
+          if (g == kInvalidIndex) continue;
+          const Index d = BaseEdit::third(base.triangles[g], a, b);
+          if (d == c || edit.has_edge(c, d) || valence[a] <= 3 || valence[b] <= 3) continue;
+          const int before = deviation(a, 0) + deviation(b, 0) + deviation(c, 0) + deviation(d, 0);
+          const int after = deviation(a, -1) + deviation(b, -1) + deviation(c, 1) + deviation(d, 1);
+          if (after >= before) continue;
+          const Vec3 nf = raw_normal(x, t).normalized(), ng = raw_normal(x, base.triangles[g]).normalized();
+          if (nf.dot(ng) < kCoplanar) continue;
+          const Triangle f_new{a, d, c}, g_new{d, b, c};
+          const Vec3 n = nf + ng;
+          if (folds(x, f_new, n, 0, 0.5) || folds(x, g_new, n, 0, 0.5) || bad(f_new) || bad(g_new)) continue;
+          if (!faithful.keeps({a, b, c, d}, {t, base.triangles[g]}, {f_new, g_new}, x)) continue;
+          edit.flip(f, g, f_new, g_new);
+          --valence[a], --valence[b], ++valence[c], ++valence[d];
+        }
+      }
+    }
+    std::vector<std::vector<Index>> faces_of(x.size());
+    for (Index f = 0; f < base.num_faces(); ++f)
+      for (Index v : base.triangles[f]) faces_of[v].push_back(f);
+    const MeshTopology flipped = build_topology(base);
+    for (Index v = 0; v < x.size(); ++v) {
+      if (rim[v] || (!fixed.empty() && fixed[v]) || faces_of[v].empty()) continue;
+      Vec3 centroid = Vec3::Zero(), normal = Vec3::Zero();
+      const auto star = flipped.edges_of(v);
+      for (Index e : star) centroid += x[flipped.other_vertex(e, v)];
+      centroid /= static_cast<double>(star.size());
+      for (Index f : faces_of[v]) normal += raw_normal(x, base.triangles[f]);
+      if (!(normal.squaredNorm() > 0)) continue;
+      normal.normalize();
+      const Vec3 before = x[v];
+      const Vec3 step = centroid - before;
+      const Vec3 target = before + step - step.dot(normal) * normal;
+      thread_local std::vector<Vec3> own;
+      own.clear();
+      for (Index f : faces_of[v]) own.push_back(raw_normal(x, base.triangles[f]));
+      thread_local std::vector<Triangle> around;
+      thread_local std::vector<Index> ring, near_before;
+      around.clear();
+      for (Index f : faces_of[v]) around.push_back(base.triangles[f]);
+      ring.assign(1, v);
+      for (Index e : star) ring.push_back(flipped.other_vertex(e, v));
+      faithful.near(ring, around, x, near_before);
+      x[v] = surface.closest_facing(target, normal).point;
+      bool ok = faithful.all_near(near_before, around, x);
+      for (std::size_t i = 0; i < faces_of[v].size() && ok; ++i) {
+        const Triangle& t = base.triangles[faces_of[v][i]];
+        ok = !folds(x, t, own[i], 0, 0.5) && !bad(t);
+      }
+      if (!ok) x[v] = before;
+    }
+  }
+}
+
 }  // namespace
 
 namespace {
@@ -286,10 +530,11 @@ struct Base {
 // The base mesh of about `base_faces` faces, its vertices on the input, its folding faces repaired. The input's
 // edges between two vertices marked in `keep` stay in it; its faces whose corners are all such vertices and which
 // do not fold down to the finest level (input faces do not) are flagged.
-Base make_base(const TriangleMesh& input, const Surface& surface, std::size_t base_faces, int levels,
-               const std::vector<std::uint8_t>& keep = {}) {
+Base make_base(const TriangleMesh& input, const Surface& surface, double tolerance, double decimation_tolerance,
+               std::size_t base_faces, int levels, const std::vector<std::uint8_t>& keep = {}) {
   std::vector<std::uint8_t> kept;
-  Base result{decimate(input, base_faces, keep, &kept), {}};
+  std::vector<std::vector<Index>> points;
+  Base result{decimate(input, surface, decimation_tolerance, base_faces, keep, &kept, &points), {}};
   TriangleMesh& base = result.mesh;
   // Base vertices onto the input (kept ones are on it), unless that folds one of their faces.
   {
@@ -317,6 +562,7 @@ Base make_base(const TriangleMesh& input, const Surface& surface, std::size_t ba
       if (!changed) break;
     }
   }
+  relax_base(base, surface, levels, kept, {&points, &input.positions, tolerance});
   repair_folding_base_faces(base, surface, levels);
   if (!keep.empty()) {
     kept.resize(base.num_vertices(), 0);  // the repair's new vertices are not input vertices
@@ -349,6 +595,35 @@ RemeshResult refine_base(const TriangleMesh& input, const Surface& surface, Base
   return r;
 }
 
+// RemeshResult::tangential_percent of the level-ordered `positions` over hierarchy `h`: the analysis with
+// `predict` (no update), each coefficient against its edge's normal at its level.
+double tangential_share(const SubdivisionHierarchy& h, std::span<const Vec3> positions, Prediction predict) {
+  const int levels = h.depth();
+  const LiftingTransform transform(h, {.predict = predict});
+  const WaveletDecomposition d = transform.analyze(positions);
+  double tangential = 0, total = 0;
+  for (int j = 0; j < levels; ++j) {
+    const HierarchyLevel& level = h.levels[j];
+    const std::vector<Vec3>& x = d.approximations[j];
+    std::vector<Vec3> edge_normal(level.edges.size(), Vec3::Zero());
+    for (Index f = 0; f < level.triangles.size(); ++f)
+      for (Index e : level.face_edges[f]) edge_normal[e] += raw_normal(x, level.triangles[f]).normalized();
+    for (Index e = 0; e < level.edges.size(); ++e) {
+      const Vec3& c = d.coefficients[j][e];
+      Vec3 n = edge_normal[e];
+      const double length = c.norm();
+      total += length;
+      if (n.squaredNorm() > 0) {
+        n.normalize();
+        tangential += (c - c.dot(n) * n).norm();
+      } else {
+        tangential += length;
+      }
+    }
+  }
+  return total > 0 ? 100 * tangential / total : 0.0;
+}
+
 // The most base faces whose output fits options.max_faces.
 std::size_t largest_base(const RemeshOptions& options) { return options.max_faces >> (2 * options.levels); }
 
@@ -358,14 +633,42 @@ std::size_t fitting_base(const RemeshOptions& options) {
   return std::max<std::size_t>(1, largest_base(options) * 4 / 5);
 }
 
-// One remeshing over a base mesh of about `base_faces` faces (the input kept where `keep` says).
+// One remeshing over a base mesh of about `base_faces` faces (the input kept where `keep` says), at
+// options.levels; with `target` (output faces wanted, 0: none), fewer levels where the base came out larger
+// than asked, so that the output stays within twice the target (and within options.max_faces), down to one.
 // A base that would make more than options.max_faces output faces is refused (InvalidArgument), or, with
 // `too_large_ok`, gives an empty result.
 RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std::size_t base_faces,
-                         const RemeshOptions& options, std::vector<Index>* flipped,
-                         const std::vector<std::uint8_t>& keep = {}, bool too_large_ok = false) {
+                         RemeshOptions options, std::vector<Index>* flipped,
+                         const std::vector<std::uint8_t>& keep = {}, bool too_large_ok = false,
+                         std::size_t target = 0) {
   if (options.progress) options.progress(0);
-  Base base = make_base(input, surface, base_faces, options.levels, keep);
+  // The decimation stays within half the Hausdorff target of the input (a quarter of 1% without a target).
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Triangle& t : input.triangles)
+    for (Index v : t) lo = lo.cwiseMin(input.positions[v]), hi = hi.cwiseMax(input.positions[v]);
+  // A base size the caller gave is met whatever the distance (the quality report tells it); the relaxation
+  // keeps within the tolerance all the same.
+  const double percent = options.max_hausdorff_percent > 0 ? options.max_hausdorff_percent : 0.5;
+  const double tolerance = 0.5 * percent / 100 * (hi - lo).norm();
+  constexpr double kAnyDistance = std::numeric_limits<double>::infinity();
+  Base base = make_base(input, surface, tolerance, options.base_faces > 0 ? kAnyDistance : tolerance, base_faces,
+                        options.levels, keep);
+  if (target > 0) {
+    const int asked = options.levels;
+    while (options.levels > 1 && ((std::size_t{base.mesh.num_faces()} << (2 * options.levels)) > 2 * target ||
+                                  base.mesh.num_faces() > largest_base(options)))
+      --options.levels;
+    // The decimation stopped short of the size asked for (it keeps thin parts and tips): with fewer levels, a
+    // base of the size they need, so that the output is not left at a fraction of the target.
+    const std::size_t wanted = target >> (2 * options.levels);
+    if (options.levels < asked && wanted > base.mesh.num_faces() + base.mesh.num_faces() / 4)
+      base = make_base(input, surface, tolerance, tolerance, wanted, options.levels, keep);
+  }
+  // A base the distance tolerance keeps too fine for max_faces: without the tolerance.
+  if (base.mesh.num_faces() > largest_base(options) && options.base_faces == 0)
+    base = make_base(input, surface, tolerance, kAnyDistance, std::min(base_faces, fitting_base(options)),
+                     options.levels, keep);
   if (base.mesh.num_faces() > largest_base(options)) {
     if (too_large_ok) return {};
     throw InvalidArgument(fmt::format(
@@ -376,7 +679,11 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
         options.max_faces));
   }
   if (options.progress) options.progress(0.3);
-  return refine_base(input, surface, std::move(base), options, flipped);
+  RemeshResult r = refine_base(input, surface, std::move(base), options, flipped);
+  r.levels = options.levels;
+  r.tangential_percent = tangential_share(hierarchy_from_base(r.base.triangles, r.base.num_vertices(), r.levels),
+                                          r.mesh.positions, options.predict);
+  return r;
 }
 
 // Input vertices within radius[i] of points[i], for any i, and the corners of the input face nearest each point:
@@ -497,66 +804,211 @@ void require_remeshable_size(const TriangleMesh& input) {
                     diagonal, lowest, highest));
 }
 
+// RemeshQuality::edge_length_ratio.
+double edge_length_ratio(const TriangleMesh& mesh) {
+  const EdgeNumbering numbering = number_edges(mesh.triangles, mesh.num_vertices());
+  std::vector<double> sum(mesh.num_vertices(), 0);
+  std::vector<int> count(mesh.num_vertices(), 0);
+  for (const auto& [a, b] : numbering.edges) {
+    const double l = (mesh.positions[a] - mesh.positions[b]).norm();
+    sum[a] += l, sum[b] += l, ++count[a], ++count[b];
+  }
+  std::vector<double> local;
+  for (Index v = 0; v < mesh.num_vertices(); ++v)
+    if (count[v] > 0) local.push_back(sum[v] / count[v]);
+  if (local.empty()) return 0;
+  const std::size_t n = local.size(), low = n / 20, high = std::min(n - 1, n - 1 - n / 20);
+  std::nth_element(local.begin(), local.begin() + static_cast<std::ptrdiff_t>(low), local.end());
+  const double p5 = local[low];
+  std::nth_element(local.begin(), local.begin() + static_cast<std::ptrdiff_t>(high), local.end());
+  return p5 > 0 ? local[high] / p5 : std::numeric_limits<double>::infinity();
+}
+
+void require_no_far_outliers(const TriangleMesh& input) {
+  const std::vector<Index> far = far_outliers(input);
+  if (far.empty()) return;
+  const Vec3& p = input.positions[far[0]];
+  throw MeshError(fmt::format("vertex {} at ({:.3g}, {:.3g}, {:.3g}) lies more than 100 times the size of the rest "
+                              "of the mesh away from it{}: an outlier (drop it with --drop-outliers, or fix the file)",
+                              far[0], p.x(), p.y(), p.z(),
+                              far.size() > 1 ? fmt::format(", with {} more", far.size() - 1) : ""));
+}
+
 }  // namespace
 
 void check_remesh_input(const TriangleMesh& input) {
   if (input.num_faces() == 0) throw MeshError("no faces to remesh");
   require_manifold(input, "the mesh to remesh");
+  require_no_far_outliers(input);
   require_remeshable_size(input);
 }
 
+double tangential_percent(const TriangleMesh& mesh, Prediction predict) {
+  const SubdivisionHierarchy h = recover_hierarchy(mesh);
+  if (h.depth() == 0) return 0;
+  std::vector<Vec3> ordered(h.vertex_order.size());
+  for (Index v = 0; v < ordered.size(); ++v) ordered[v] = mesh.positions[h.vertex_order[v]];
+  return tangential_share(h, ordered, predict);
+}
+
+std::vector<Index> far_outliers(const TriangleMesh& mesh) {
+  std::vector<std::uint8_t> used(mesh.num_vertices(), 0);
+  for (const Triangle& t : mesh.triangles)
+    for (Index v : t) used[v] = 1;
+  std::vector<Index> vertices;
+  for (Index v = 0; v < mesh.num_vertices(); ++v)
+    if (used[v]) vertices.push_back(v);
+  if (vertices.empty()) return {};
+  // The box of the bulk: the 1st to the 99th percentile of each coordinate (all of them below 100 vertices).
+  Vec3 lo, hi;
+  std::vector<double> c(vertices.size());
+  const std::size_t n = c.size(), low = (n - 1) / 100, high = n - 1 - low;
+  for (int k = 0; k < 3; ++k) {
+    for (std::size_t i = 0; i < n; ++i) c[i] = mesh.positions[vertices[i]][k];
+    std::nth_element(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(low), c.end());
+    lo[k] = c[low];
+    std::nth_element(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(high), c.end());
+    hi[k] = c[high];
+  }
+  const double reach = 100 * (hi - lo).stableNorm();
+  std::vector<Index> far;
+  if (!(reach > 0) || !std::isfinite(reach)) return far;
+  for (Index v : vertices) {
+    const Vec3& p = mesh.positions[v];
+    const Vec3 outside = (lo - p).cwiseMax(p - hi).cwiseMax(0.0);
+    if (!(outside.stableNorm() <= reach)) far.push_back(v);
+  }
+  return far;
+}
+
+TriangleMesh without_vertices(const TriangleMesh& mesh, const std::vector<Index>& vertices) {
+  std::vector<std::uint8_t> drop(mesh.num_vertices(), 0);
+  for (Index v : vertices) drop.at(v) = 1;
+  std::vector<Index> renumber(mesh.num_vertices(), kInvalidIndex);
+  TriangleMesh out;
+  for (const Triangle& t : mesh.triangles) {
+    if (drop[t[0]] || drop[t[1]] || drop[t[2]]) continue;
+    Triangle u{};
+    for (int k = 0; k < 3; ++k) {
+      if (renumber[t[k]] == kInvalidIndex) {
+        renumber[t[k]] = static_cast<Index>(out.positions.size());
+        out.positions.push_back(mesh.positions[t[k]]);
+      }
+      u[k] = renumber[t[k]];
+    }
+    out.triangles.push_back(u);
+  }
+  return out;
+}
+
+std::vector<std::string> RemeshResult::missed_targets(const RemeshTargets& targets) const {
+  std::vector<std::string> missed;
+  const bool measured = quality.diagonal > 0;
+  if (measured && quality.max_percent > targets.max_percent)
+    missed.push_back(fmt::format("Hausdorff distance {:.3g}% of the diagonal, above {:g}%", quality.max_percent,
+                                 targets.max_percent));
+  if (measured && quality.rms_percent > targets.rms_percent)
+    missed.push_back(fmt::format("RMS distance {:.3g}% of the diagonal, above {:g}%", quality.rms_percent,
+                                 targets.rms_percent));
+  if (measured && quality.flipped_faces > 0)
+    missed.push_back(fmt::format("{} flipped face{}", quality.flipped_faces, quality.flipped_faces == 1 ? "" : "s"));
+  if (measured && quality.degenerate_faces > 0)
+    missed.push_back(fmt::format("{} degenerate face{}", quality.degenerate_faces,
+                                 quality.degenerate_faces == 1 ? "" : "s"));
+  if (quality.edge_length_ratio > targets.edge_length_ratio)
+    missed.push_back(fmt::format("edge lengths vary {:.3g}x (95th over 5th percentile), above {:g}x",
+                                 quality.edge_length_ratio, targets.edge_length_ratio));
+  if (tangential_percent > targets.tangential_percent)
+    missed.push_back(fmt::format("details {:.3g}% tangential, above {:g}%", tangential_percent,
+                                 targets.tangential_percent));
+  return missed;
+}
+
 RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
-  if (options.levels < 1 || options.levels > 8)
-    throw InvalidArgument(fmt::format("remeshing levels must be 1 to 8, not {}", options.levels));
+  if (options.levels < 0 || options.levels > 8)
+    throw InvalidArgument(fmt::format("remeshing levels must be 1 to 8 (or 0: automatic), not {}", options.levels));
   if (options.max_attempts < 1) throw InvalidArgument("remeshing needs at least one attempt");
   if (options.unfold_rounds < 0)
     throw InvalidArgument(fmt::format("unfolding rounds must be 0 or more, not {}", options.unfold_rounds));
   if (options.max_faces < 1 || options.max_faces > kMaxRemeshFaces)
     throw InvalidArgument(fmt::format("the remeshing's face limit must be 1 to {}, not {}", kMaxRemeshFaces,
                                       options.max_faces));
-  if (options.base_faces > largest_base(options))
+  if (options.faces > options.max_faces)
+    throw InvalidArgument(fmt::format("{} faces asked for, more than the limit of {} (max_faces)", options.faces,
+                                      options.max_faces));
+  if (options.levels > 0 && options.base_faces > largest_base(options))
     throw InvalidArgument(fmt::format("a base mesh of {} faces at {} levels would give more than the limit of {} "
                                       "faces (max_faces): ask for fewer base faces or levels, or a higher limit",
                                       options.base_faces, options.levels, options.max_faces));
   if (input.num_faces() == 0) throw MeshError("no faces to remesh");
-  if (options.check_manifold) require_manifold(input, "the mesh to remesh");
+  if (options.check_manifold) {
+    require_manifold(input, "the mesh to remesh");
+    require_no_far_outliers(input);
+  }
   require_remeshable_size(input);
   const Surface surface(input, true, true);
   std::vector<Index> flipped;
+  auto levels_within = [&](std::size_t base, std::size_t most) {  // the most levels (1..8) that keep base within
+    int levels = 1;
+    while (levels < 8 && (base << (2 * (levels + 1))) <= most) ++levels;
+    return levels;
+  };
+  RemeshOptions o = options;
   if (options.base_faces > 0) {
-    RemeshResult r = remesh_once(input, surface, options.base_faces, options, &flipped);
-    unfold(input, surface, options.base_faces, options, r, std::move(flipped));
+    const std::size_t target = options.faces > 0 ? options.faces : input.num_faces();
+    if (o.levels == 0)
+      o.levels = levels_within(options.base_faces, std::min(2 * target, options.max_faces));
+    if (options.base_faces > largest_base(o))
+      throw InvalidArgument(fmt::format("a base mesh of {} faces would give more than the limit of {} faces "
+                                        "(max_faces) even at one level",
+                                        options.base_faces, options.max_faces));
+    RemeshResult r = remesh_once(input, surface, options.base_faces, o, &flipped);
+    o.levels = r.levels;
+    unfold(input, surface, options.base_faces, o, r, std::move(flipped));
     return r;
   }
-  // Automatic base: a base too coarse for thin parts (an elephant's tusks, a dragon's claws) leaves them out, or
-  // spans them with faces far from the surface. A finer base fixes both, but each doubling doubles the output, so
-  // it stops as soon as the target is met.
-  // Growth stops at a quarter of the input's faces, and before the output would pass max_faces, so that a large
-  // scan does not grow out of memory (and starts where the output fits).
-  std::size_t base_faces = std::min(std::max<std::size_t>(64, input.num_faces() / 16), fitting_base(options));
-  const std::size_t largest = std::max<std::size_t>(base_faces, input.num_faces() / 4);
-  RemeshResult best = remesh_once(input, surface, base_faces, options, &flipped);
-  std::size_t best_base_faces = base_faces;
-  for (int attempt = 2; attempt <= options.max_attempts && options.measure_quality; ++attempt) {
-    if (best.quality.max_percent <= options.max_hausdorff_percent || 2 * base_faces > largest ||
-        2 * base_faces > fitting_base(options))
-      break;
-    base_faces *= 2;
+  // Automatic base: as many faces as asked for at the finest level, over as many levels as leave the base at
+  // least kMinAutomaticBaseFaces. A base too coarse for thin parts (an elephant's tusks, a dragon's claws)
+  // leaves them out or spans them with faces far from the surface: then one level fewer over a base four times
+  // as fine, which keeps the output's size.
+  const std::size_t target = std::min(options.faces > 0 ? options.faces : std::size_t{input.num_faces()},
+                                      options.max_faces);
+  const bool automatic_levels = o.levels == 0;
+  if (automatic_levels) {
+    o.levels = 1;
+    while (o.levels < 4 && (target >> (2 * (o.levels + 1))) >= kMinAutomaticBaseFaces) ++o.levels;
+  }
+  auto base_for = [&](int levels) { return std::max<std::size_t>(4, target >> (2 * levels)); };
+  RemeshResult best = remesh_once(input, surface, base_for(o.levels), o, &flipped, {}, false,
+                                  automatic_levels ? target : 0);
+  int tried = best.levels;  // the levels of the last attempt
+  for (int attempt = 2; attempt <= options.max_attempts && options.measure_quality && automatic_levels &&
+                        options.max_hausdorff_percent > 0;
+       ++attempt) {
+    if (best.quality.max_percent <= options.max_hausdorff_percent || tried <= 1) break;
+    o.levels = tried - 1;
     if (options.restarted)
-      options.restarted(fmt::format("the Hausdorff distance is above the target: again with a base twice as fine "
-                                    "(attempt {})", attempt));
+      options.restarted(fmt::format("the Hausdorff distance, {:.3g}% of the diagonal, is above the target of "
+                                    "{:g}%: again with a base four times as fine, {} (attempt {})",
+                                    best.quality.max_percent, options.max_hausdorff_percent,
+                                    o.levels == 1 ? std::string("one level") : fmt::format("{} levels", o.levels),
+                                    attempt));
     std::vector<Index> next_flipped;
-    RemeshResult next = remesh_once(input, surface, base_faces, options, &next_flipped);
+    RemeshResult next = remesh_once(input, surface, base_for(o.levels), o, &next_flipped, {}, false,
+                                    automatic_levels ? target : 0);
     next.attempts = attempt;
+    const bool finer = next.levels < tried;
+    tried = next.levels;
     if (next.quality.max_percent < best.quality.max_percent) {
       best = std::move(next);
-      best_base_faces = base_faces;
       flipped = std::move(next_flipped);
     } else {
       best.attempts = attempt;
     }
+    if (!finer) break;  // the base could not get finer: no later attempt can
   }
-  unfold(input, surface, best_base_faces, options, best, std::move(flipped));
+  o.levels = best.levels;
+  unfold(input, surface, best.base.num_faces(), o, best, std::move(flipped));
   return best;
 }
 
@@ -640,6 +1092,7 @@ RemeshQuality detail::remesh_quality(const TriangleMesh& input, const TriangleMe
       else kind[f] = kGood;
     }
   });
+  q.edge_length_ratio = edge_length_ratio(output);
   q.degenerate_faces = static_cast<std::size_t>(std::count(kind.begin(), kind.end(), kDegenerate));
   q.flipped_faces = static_cast<std::size_t>(std::count(kind.begin(), kind.end(), kFlipped));
   if (flipped_faces) {

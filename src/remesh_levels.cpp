@@ -2,7 +2,8 @@
 //   Guskov, Vidimce, Sweldens & Schroeder, "Normal meshes", SIGGRAPH 2000 (new vertices found along the normal
 //     from a subdivision prediction, with the closest point as a fallback);
 //   Zorin, Schroeder & Sweldens, "Interpolating subdivision for meshes with arbitrary topology", SIGGRAPH 1996
-//     (the prediction, rugosa's Prediction::Zorin).
+//     (Prediction::Zorin, the paper's normal meshes; by default the prediction is the analysis's own, Midpoint,
+//     so that its coefficients are the normal offsets).
 // The step-back order, the 84-degree margin, the look-ahead and the final untangling are rugosa's; why is in
 // docs/design.md.
 
@@ -26,7 +27,7 @@ enum class Placement : int { AlongNormal, Closest, Relaxed, Quarter, Half, Predi
 
 void refine_level(TriangleMesh& current, const Surface& surface, int level, const RemeshOptions& options,
                   const std::vector<std::uint8_t>& kept_base, RemeshResult& r) {
-  const LiftingOptions prediction{.predict = Prediction::Zorin};
+  const LiftingOptions prediction{.predict = options.predict};
   const SubdivisionHierarchy h = hierarchy_from_base(current.triangles, current.num_vertices(), 1);
   const LiftingTransform transform(h, prediction);
   WaveletDecomposition d;

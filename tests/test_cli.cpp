@@ -307,7 +307,8 @@ TEST_F(Cli, ACountOfOneIsSingular) {
   EXPECT_NE(r.out.find("  1 level over a base of 1 face: 6 vertices, 4 faces (rugosa info finds 1 level)\n"),
             std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("  level 0: 1 face, 2 clusters, 1 region\n"), std::string::npos) << r.out;
+  // One feature (log_norm, the default on a remeshing), the same at every vertex: one cluster.
+  EXPECT_NE(r.out.find("  level 0: 1 face, 1 cluster, 1 region\n"), std::string::npos) << r.out;
   // A triangle split once: its base level has one face.
   const fs::path split = dir_ / "split.off";
   std::ofstream(split) << "OFF\n6 4 0\n0 0 0\n2 0 0\n0 2 0\n1 0 0\n1 1 0\n0 1 0\n"
