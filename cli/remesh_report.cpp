@@ -25,6 +25,12 @@ RemeshOptions RemeshFlags::options() const {
           .predict = parse_prediction(predict)};
 }
 
+RemeshTargets RemeshFlags::targets() const {
+  RemeshTargets t;
+  if (max_hausdorff > 0) t.max_percent = max_hausdorff;
+  return t;
+}
+
 void add_remesh_flags(CLI::App* cmd, RemeshFlags& f, const std::string& prefix) {
   cmd->add_option("--" + prefix + "levels", f.levels,
                   "Rounds of 1-to-4 subdivision over the base mesh (default: automatic, up to 4, leaving the base at "
@@ -155,14 +161,15 @@ RemeshResult reuse_remeshing(const TriangleMesh& original, const std::string& pa
   return r;
 }
 
-nlohmann::ordered_json remesh_report(const TriangleMesh& input, const RemeshResult& r, int recovered_levels) {
+nlohmann::ordered_json remesh_report(const TriangleMesh& input, const RemeshResult& r, const RemeshTargets& targets,
+                                     int recovered_levels) {
   const ValidationReport vi = validate(input), vo = validate(r.mesh);
   if (recovered_levels < 0) recovered_levels = recover_hierarchy(r.mesh).depth();
   auto topology = [](const ValidationReport& v) {
     return nlohmann::ordered_json{{"genus", v.genus}, {"components", v.components}, {"boundary_loops", v.boundary_loops}};
   };
   const RemeshQuality& q = r.quality;
-  std::vector<std::string> missed = r.missed_targets();
+  std::vector<std::string> missed = r.missed_targets(targets);
   if (vi.genus != vo.genus || vi.components != vo.components || vi.boundary_loops != vo.boundary_loops)
     missed.push_back(fmt::format("topology changed: genus {}, {}, {} (input: genus {}, {}, {})", vo.genus,
                                  count_of(vo.components, "component"), count_of(vo.boundary_loops, "boundary loop"),

@@ -21,6 +21,7 @@ struct RemeshFlags {
   std::string predict = "midpoint";
   bool strict = false, drop_outliers = false;
   RemeshOptions options() const;
+  RemeshTargets targets() const;  ///< the defaults, with --max-hausdorff as the distance target
 };
 
 /// Adds the remeshing options to `cmd`; `prefix` ("" or "remesh-") goes before the names that would be ambiguous
@@ -56,7 +57,7 @@ RemeshResult reuse_remeshing(const TriangleMesh& original, const std::string& pa
 /// a topology that changed).
 /// `recovered_levels`: the depth recover_hierarchy() finds in result.mesh, when the caller has it (-1: find it).
 nlohmann::ordered_json remesh_report(const TriangleMesh& input, const RemeshResult& result,
-                                     int recovered_levels = -1);
+                                     const RemeshTargets& targets, int recovered_levels = -1);
 
 /// The report as indented lines for stdout.
 std::string remesh_report_text(const nlohmann::ordered_json& report);

@@ -621,7 +621,12 @@ double tangential_share(const SubdivisionHierarchy& h, std::span<const Vec3> pos
       }
     }
   }
-  return total > 0 ? 100 * tangential / total : 0.0;
+  // Details that are all zero up to rounding (a base that is the input itself, split at its edges' midpoints on
+  // it) have no direction to speak of.
+  double edges = 0;
+  for (const auto& [a, b] : h.levels[0].edges) edges += (positions[a] - positions[b]).norm();
+  const double level_edges = edges * static_cast<double>(std::size_t{1} << levels);  // about their total length
+  return total > 1e-9 * level_edges ? 100 * tangential / total : 0.0;
 }
 
 // The most base faces whose output fits options.max_faces.

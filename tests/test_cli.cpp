@@ -8,6 +8,7 @@
 #include <rugosa/io.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
@@ -632,6 +633,103 @@ TEST_F(Cli, RemeshAndSegmentTheOriginal) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("more than the limit of 8388608 faces"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(big_seg));
+}
+
+// The remeshing's size follows --faces; --strict turns a missed target into exit 3 with nothing written; a far
+// outlier is refused by name, or dropped; segment --remeshed reuses an earlier remeshing.
+TEST_F(Cli, RemeshSizeTargetsOutliersAndReuse) {
+  const fs::path sphere = dir_ / "sphere.off";
+  rugosa::write_mesh(sphere, rugosa::make_example(rugosa::ExampleShape::Sphere, {.levels = 4}).mesh);  // 5,120 faces
+  const fs::path out = dir_ / "remeshed.ply";
+  CliResult r = run("remesh \"" + sphere.string() + "\" -o \"" + out.string() + "\" --faces 10000 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto report = nlohmann::json::parse(r.out);
+  EXPECT_GE(report["output"]["faces"].get<int>(), 5000);
+  EXPECT_LE(report["output"]["faces"].get<int>(), 20000);
+  EXPECT_TRUE(report.contains("edge_length_ratio"));
+  EXPECT_TRUE(report.contains("tangential_percent"));
+  EXPECT_TRUE(report["missed_targets"].is_array());
+
+  // A base of 20 faces, one level: 80 faces cannot follow the noisy sphere within 0.5% of its diagonal. Said on
+  // stderr; with --strict, exit 3 and no output.
+  const fs::path strict = dir_ / "strict.ply";
+  const std::string coarse = " --base-faces 20 --levels 1";
+  r = run("remesh \"" + sphere.string() + "\" -o \"" + strict.string() + "\"" + coarse);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find(sphere.string() + ": the remeshing misses a target: Hausdorff distance"), std::string::npos)
+      << r.err;
+  EXPECT_TRUE(fs::exists(strict));
+  fs::remove(strict);
+  r = run("remesh \"" + sphere.string() + "\" -o \"" + strict.string() + "\" --strict" + coarse);
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("(--strict): nothing written"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(strict));
+  r = run("segment \"" + sphere.string() + "\" -o \"" + (dir_ / "strict-seg").string() +
+          "\" --force-remesh --strict --base-faces 20 --remesh-levels 1");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "strict-seg"));
+
+  // One vertex moved to 1e30: refused at once, by name; --drop-outliers removes its faces.
+  rugosa::TriangleMesh spiky = rugosa::read_mesh(sphere).mesh;
+  spiky.positions[40] = rugosa::Vec3(1e30, 0, 0);
+  const fs::path spiky_file = dir_ / "spiky.off", spiky_out = dir_ / "spiky-out.ply";
+  rugosa::write_mesh(spiky_file, spiky);
+  for (const char* command : {"remesh", "segment --force-remesh"}) {
+    r = run(std::string(command) + " \"" + spiky_file.string() + "\" -o \"" + spiky_out.string() + "\"");
+    EXPECT_EQ(r.code, 2) << command;
+    EXPECT_EQ(r.err, "rugosa: error: " + spiky_file.string() + ": vertex 40 at (1e+30, 0, 0) lies more than 100 "
+                     "times the size of the rest of the mesh away from it: an outlier (--drop-outliers removes its "
+                     "faces)\n") << command;
+    EXPECT_FALSE(fs::exists(spiky_out));
+  }
+  r = run("remesh \"" + spiky_file.string() + "\" -o \"" + spiky_out.string() + "\" --drop-outliers --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("dropped 1 vertex far outside the rest (vertex 40 first)"), std::string::npos) << r.err;
+  // The spike's six faces leave a hole, which the remeshing keeps.
+  EXPECT_EQ(nlohmann::json::parse(r.out)["topology"]["output"]["boundary_loops"], 1);
+
+  // segment --remeshed: the earlier remeshing is segmented, and the labels come back to the original.
+  const fs::path seg = dir_ / "seg";
+  r = run("segment \"" + sphere.string() + "\" --remeshed \"" + out.string() + "\" -o \"" + seg.string() +
+          "\" --regions 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(rugosa::read_labels(seg / "labels-on-original.seg").size(), 5120u);
+  const auto summary = nlohmann::json::parse(slurp(seg / "summary.json"));
+  EXPECT_EQ(summary["remesh"]["output"]["faces"], report["output"]["faces"]);
+  EXPECT_EQ(summary["remesh"]["levels"], report["levels"]);
+  EXPECT_EQ(run("segment \"" + sphere.string() + "\" --remeshed \"" + out.string() + "\" --remesh -o \"" +
+                (dir_ / "both").string() + "\"").code, 2);
+  // A file without levels is no remeshing.
+  r = run("segment \"" + sphere.string() + "\" --remeshed \"" + spiky_file.string() + "\" -o \"" +
+          (dir_ / "none").string() + "\"");
+  EXPECT_EQ(r.code, 0) << "the sphere example is itself semi-regular: " << r.err;
+}
+
+// Ctrl-C during a remeshing stops it at once, and no output is left.
+TEST_F(Cli, AnInterruptedRemeshingStopsAtOnce) {
+  const fs::path mesh = dir_ / "sphere.ply";
+  ASSERT_EQ(run("example sphere --levels 7 -o \"" + mesh.string() + "\"").code, 0);  // 327,680 faces
+  const fs::path out = dir_ / "remeshed.ply";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1), ::dup2(devnull, 2);
+    ::execl(RUGOSA_CLI, RUGOSA_CLI, "remesh", mesh.c_str(), "-o", out.c_str(), nullptr);
+    ::_exit(127);
+  }
+  ::usleep(1500 * 1000);  // reading takes a fraction of this; the remeshing several seconds
+  const auto sent = std::chrono::steady_clock::now();
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before the signal";
+  EXPECT_EQ(WTERMSIG(status), SIGINT);
+  EXPECT_LT(seconds, 1.0);
+  EXPECT_FALSE(fs::exists(out));
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
 }
 
 TEST_F(Cli, CompareScoresTheSegmentationAgainstTheTruth) {
