@@ -1,9 +1,10 @@
-// Remeshing (issue 7): remeshing a ~100k-face mesh to 4 levels must take less time than CGAL's
-// isotropic_remeshing producing about the same number of faces (ratio CGAL / rugosa >= 1, same run), and the
-// Hausdorff distances of rugosa's quality report are cross-checked with CGAL's approximate_Hausdorff_distance.
-// Inputs: CGAL's demo meshes (scripts/fetch-cgal-data.sh), the two nearest to 100k faces for the times, and the
-// issue's four (elephant, armadillo, bunny00, ChineseDragon-10kv) for the quality targets at 4 levels: Hausdorff
-// max <= 0.5% and RMS <= 0.1% of the diagonal, no flipped and no degenerate face (`targets_met` = 1).
+// Remeshing: rugosa's remesh with the defaults a user gets (an output of about the input's size) against CGAL's
+// isotropic_remeshing producing the same number of faces (ratio CGAL / rugosa, same run; the target is >= 5 on
+// scans of a million faces), and the Hausdorff distances of rugosa's quality report cross-checked with CGAL's
+// approximate_Hausdorff_distance. Inputs: CGAL's demo meshes (scripts/fetch-cgal-data.sh), the two nearest to
+// 100k faces, and a scan-like mesh of 1.16M faces (CGAL's isotropic remeshing of armadillo.off, made by
+// make_scan_like into RUGOSA_SCAN_MESH; scripts/bench.sh makes it); then the quality targets with the defaults
+// on four demo meshes (`targets_met` = 1: none of RemeshResult::missed_targets()).
 
 #include "bench_support.hpp"
 
@@ -27,9 +28,15 @@ using Kernel = CGAL::Simple_cartesian<double>;
 using Surface = CGAL::Surface_mesh<Kernel::Point_3>;
 namespace PMP = CGAL::Polygon_mesh_processing;
 
-const char* const kMeshes[] = {"bunny00.off", "refined_elephant.off"};  // 75,408 and 88,928 faces
+// 75,408 and 88,928 faces, and the scan-like mesh (not a demo mesh: see data_path()).
+const char* const kMeshes[] = {"bunny00.off", "refined_elephant.off", "scan-like"};
 
 std::filesystem::path data_path(const char* name) {
+  if (std::string(name) == "scan-like") {
+    const char* scan = std::getenv("RUGOSA_SCAN_MESH");
+    if (!scan) throw std::runtime_error("set RUGOSA_SCAN_MESH to the output of make_scan_like (scripts/bench.sh)");
+    return scan;
+  }
   const char* env = std::getenv("RUGOSA_CGAL_DATA");
   return std::filesystem::path(env ? env : RUGOSA_CGAL_DATA) / "meshes" / name;
 }
@@ -87,22 +94,23 @@ void rugosa_remesh(benchmark::State& state) {
   const int i = static_cast<int>(state.range(0));
   const TriangleMesh& in = input(i);
   RemeshResult r;
-  for (auto _ : state) r = remesh(in);  // the defaults a user gets: 4 levels, base of input faces / 16
+  for (auto _ : state) r = remesh(in);  // the defaults a user gets
   rugosa_faces[i] = r.mesh.num_faces();
   quality_counters(state, in, r);
   state.counters["faces_per_s"] = benchmark::Counter(static_cast<double>(r.mesh.num_faces()), benchmark::Counter::kIsRate);
 }
 
-// The issue's quality targets at 4 levels on its four meshes, with the defaults.
-void quality_at_4_levels(benchmark::State& state) {
+// The quality targets on four demo meshes, with the defaults.
+void quality_with_defaults(benchmark::State& state) {
   const char* name = kQualityMeshes[state.range(0)];
   const TriangleMesh& in = input(name);
   RemeshResult r;
   for (auto _ : state) r = remesh(in);
   quality_counters(state, in, r);
-  state.counters["unfolding_round"] = r.unfolded;
-  state.counters["targets_met"] = r.quality.max_percent <= 0.5 && r.quality.rms_percent <= 0.1 &&
-                                  r.quality.flipped_faces == 0 && r.quality.degenerate_faces == 0;
+  state.counters["levels"] = r.levels;
+  state.counters["edge_length_ratio"] = r.quality.edge_length_ratio;
+  state.counters["tangential_pct"] = r.tangential_percent;
+  state.counters["targets_met"] = r.missed_targets().empty();
   state.SetLabel(name);
 }
 
@@ -140,19 +148,22 @@ void cgal_isotropic_remeshing(benchmark::State& state) {
   state.counters["faces_per_s"] = benchmark::Counter(static_cast<double>(faces), benchmark::Counter::kIsRate);
 }
 
-BENCHMARK(rugosa_remesh)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(rugosa_remesh_without_report)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(cgal_isotropic_remeshing)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(quality_at_4_levels)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(rugosa_remesh)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(rugosa_remesh_without_report)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(cgal_isotropic_remeshing)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(quality_with_defaults)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 
 int main(int argc, char** argv) {
   return rugosa::bench::run_with_ratios(
       argc, argv,
-      {{"cgal_isotropic_remeshing/0", "rugosa_remesh/0", "bunny00: CGAL isotropic_remeshing / rugosa remesh (>= 1)"},
-       {"cgal_isotropic_remeshing/1", "rugosa_remesh/1",
-        "refined_elephant: CGAL isotropic_remeshing / rugosa remesh (>= 1)"},
+      {{"cgal_isotropic_remeshing/0", "rugosa_remesh/0", "bunny00: CGAL isotropic_remeshing / rugosa remesh"},
+       {"cgal_isotropic_remeshing/1", "rugosa_remesh/1", "refined_elephant: CGAL isotropic_remeshing / rugosa remesh"},
+       {"cgal_isotropic_remeshing/2", "rugosa_remesh/2",
+        "scan-like 1.16M faces: CGAL isotropic_remeshing / rugosa remesh (>= 5)"},
+       {"cgal_isotropic_remeshing/2", "rugosa_remesh_without_report/2",
+        "scan-like 1.16M faces: CGAL isotropic_remeshing / rugosa remesh without its quality report"},
        {"cgal_isotropic_remeshing/0", "rugosa_remesh_without_report/0",
         "bunny00: CGAL isotropic_remeshing / rugosa remesh without its quality report"},
        {"cgal_isotropic_remeshing/1", "rugosa_remesh_without_report/1",

@@ -34,6 +34,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <optional>
 #include <set>
 #include <unordered_map>
 
@@ -829,6 +830,43 @@ double edge_length_ratio(const TriangleMesh& mesh) {
   return p5 > 0 ? local[high] / p5 : std::numeric_limits<double>::infinity();
 }
 
+// The faces of a manifold mesh turned so that every interior edge is traversed both ways (each component keeps
+// the orientation of its first face), as CGAL's Surface_mesh needs: false for a mesh no orientation fits (a
+// Moebius strip), which is then left as it is.
+bool orient_consistently(TriangleMesh& mesh) {
+  const MeshTopology topo = build_topology(mesh.triangles, mesh.num_vertices());
+  auto forward = [&](Index f, Index e) {  // f traverses edge e from its first end to its second (as turned now)
+    const Triangle& t = mesh.triangles[f];
+    for (int k = 0; k < 3; ++k)
+      if (t[k] == topo.edges[e][0] && t[(k + 1) % 3] == topo.edges[e][1]) return true;
+    return false;
+  };
+  std::vector<std::uint8_t> seen(mesh.num_faces(), 0);
+  std::vector<Index> stack;
+  for (Index start = 0; start < mesh.num_faces(); ++start) {
+    if (seen[start]) continue;
+    seen[start] = 1;
+    stack.assign(1, start);
+    while (!stack.empty()) {
+      const Index f = stack.back();
+      stack.pop_back();
+      for (Index e : topo.face_edges[f]) {
+        const Index g = topo.edge_faces[e][0] == f ? topo.edge_faces[e][1] : topo.edge_faces[e][0];
+        if (g == kInvalidIndex || g == f) continue;
+        const bool consistent = forward(f, e) != forward(g, e);
+        if (seen[g]) {
+          if (!consistent) return false;
+          continue;
+        }
+        if (!consistent) std::swap(mesh.triangles[g][1], mesh.triangles[g][2]);
+        seen[g] = 1;
+        stack.push_back(g);
+      }
+    }
+  }
+  return true;
+}
+
 void require_no_far_outliers(const TriangleMesh& input) {
   const std::vector<Index> far = far_outliers(input);
   if (far.empty()) return;
@@ -846,6 +884,10 @@ void check_remesh_input(const TriangleMesh& input) {
   require_manifold(input, "the mesh to remesh");
   require_no_far_outliers(input);
   require_remeshable_size(input);
+  if (validate(input).inconsistent_orientation_edges > 0) {
+    TriangleMesh copy = input;
+    if (!orient_consistently(copy)) throw MeshError("not orientable: no orientation of the faces agrees along every edge");
+  }
 }
 
 double tangential_percent(const TriangleMesh& mesh, Prediction predict) {
@@ -929,7 +971,7 @@ std::vector<std::string> RemeshResult::missed_targets(const RemeshTargets& targe
   return missed;
 }
 
-RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
+RemeshResult remesh(const TriangleMesh& input_mesh, const RemeshOptions& options) {
   if (options.levels < 0 || options.levels > 8)
     throw InvalidArgument(fmt::format("remeshing levels must be 1 to 8 (or 0: automatic), not {}", options.levels));
   if (options.max_attempts < 1) throw InvalidArgument("remeshing needs at least one attempt");
@@ -945,12 +987,19 @@ RemeshResult remesh(const TriangleMesh& input, const RemeshOptions& options) {
     throw InvalidArgument(fmt::format("a base mesh of {} faces at {} levels would give more than the limit of {} "
                                       "faces (max_faces): ask for fewer base faces or levels, or a higher limit",
                                       options.base_faces, options.levels, options.max_faces));
-  if (input.num_faces() == 0) throw MeshError("no faces to remesh");
+  if (input_mesh.num_faces() == 0) throw MeshError("no faces to remesh");
   if (options.check_manifold) {
-    require_manifold(input, "the mesh to remesh");
-    require_no_far_outliers(input);
+    require_manifold(input_mesh, "the mesh to remesh");
+    require_no_far_outliers(input_mesh);
   }
-  require_remeshable_size(input);
+  require_remeshable_size(input_mesh);
+  // Faces listed in any orientation (a shuffled file) are turned to agree; the output follows them.
+  std::optional<TriangleMesh> oriented;
+  if (validate(input_mesh).inconsistent_orientation_edges > 0) {
+    oriented = input_mesh;
+    if (!orient_consistently(*oriented)) throw MeshError("not orientable: no orientation of the faces agrees along every edge");
+  }
+  const TriangleMesh& input = oriented ? *oriented : input_mesh;
   const Surface surface(input, true, true);
   std::vector<Index> flipped;
   auto levels_within = [&](std::size_t base, std::size_t most) {  // the most levels (1..8) that keep base within

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 using namespace rugosa;
@@ -112,6 +113,43 @@ TEST(Remesh, BadRequests) {
   fin.positions.push_back(Vec3(0.3, -1, 0.2));
   fin.triangles.push_back({0, 1, 4});
   EXPECT_THROW(remesh(fin), MeshError);
+}
+
+// Faces in any orientation (a shuffled file) are turned to agree before the remeshing (CGAL's Surface_mesh needs
+// it); a surface no orientation fits is refused by name.
+TEST(Remesh, FacesInAnyOrientationAndAMoebiusStrip) {
+  TriangleMesh tetra = test::tetrahedron();
+  std::swap(tetra.triangles[2][1], tetra.triangles[2][2]);
+  const RemeshResult r = remesh(tetra, {.levels = 1, .base_faces = 4});
+  expect_same_topology(test::tetrahedron(), r.mesh);
+  EXPECT_EQ(r.quality.flipped_faces, 0u);
+  EXPECT_NO_THROW(check_remesh_input(tetra));
+  // A Moebius strip of 12 quads: the width turns half a turn around the loop.
+  constexpr int n = 12;
+  TriangleMesh strip;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n;
+    const Vec3 centre(2 * std::cos(a), 2 * std::sin(a), 0);
+    const Vec3 across = std::cos(a / 2) * Vec3(std::cos(a), std::sin(a), 0) + std::sin(a / 2) * Vec3(0, 0, 1);
+    strip.positions.push_back(centre - 0.5 * across);  // 2i
+    strip.positions.push_back(centre + 0.5 * across);  // 2i + 1
+  }
+  for (Index i = 0; i < n; ++i) {
+    const Index a = 2 * i, b = 2 * i + 1;
+    // Past the last quad the strip comes back to its start turned over: minus and plus swap.
+    const Index c = i + 1 < n ? 2 * i + 2 : 1, d = i + 1 < n ? 2 * i + 3 : 0;
+    strip.triangles.push_back({a, c, d});
+    strip.triangles.push_back({a, d, b});
+  }
+  for (const auto& attempt : {std::function<void()>([&] { remesh(strip); }),
+                              std::function<void()>([&] { check_remesh_input(strip); })}) {
+    try {
+      attempt();
+      ADD_FAILURE() << "no error";
+    } catch (const MeshError& e) {
+      EXPECT_NE(std::string(e.what()).find("not orientable"), std::string::npos) << e.what();
+    }
+  }
 }
 
 // A unit cube scaled by 1e200 crashed the remeshing (squared distances overflow, and a NaN point has no
