@@ -670,6 +670,10 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
     const std::size_t wanted = target >> (2 * options.levels);
     if (options.levels < asked && wanted > base.mesh.num_faces() + base.mesh.num_faces() / 4)
       base = make_base(input, surface, tolerance, tolerance, wanted, options.levels, keep);
+    // A base coarser than asked (an input smaller than the base wanted: no decimation refines): more levels.
+    auto output_at = [&](int levels) { return std::size_t{base.mesh.num_faces()} << (2 * levels); };
+    while (options.levels < 8 && output_at(options.levels + 1) <= std::min(2 * target, options.max_faces))
+      ++options.levels;
   }
   // A base the distance tolerance keeps too fine for max_faces: without the tolerance.
   if (base.mesh.num_faces() > largest_base(options) && options.base_faces == 0)

@@ -437,7 +437,7 @@ std::vector<double> normalize_min_max(std::span<const double> values) {
   std::vector<double> out(values.size(), 0.0);
   if (values.empty()) return out;
   const auto [lo, hi] = min_max(values.data(), values.size());
-  if (hi - lo <= 0) return out;
+  if (!(hi - lo > 1e-9 * std::max({1.0, std::abs(lo), std::abs(hi)}))) return out;
   scale_to_unit(values.data(), values.size(), lo, hi - lo, out.data());
   return out;
 }

@@ -991,7 +991,7 @@ std::pair<std::string, std::size_t> group_at(const std::string& s, std::size_t o
 std::string fill(std::string word, const std::string& option) {
   static const std::map<std::string, std::string> by_option = {
       {"--max-input-faces", "1000"}, {"--base-faces", "4"}, {"--levels", "2"}, {"--shuffle", "3"},
-      {"--threshold", "0.5"}};
+      {"--threshold", "0.5"}, {"--faces", "64"}, {"--remesh-faces", "64"}};
   static const std::map<std::string, std::string> alone = {{"j|all", "all"}, {"norm,log_norm,...", "norm,log_norm"}};
   if (const auto it = alone.find(word); it != alone.end()) return it->second;
   if (word == "N" || word == "T" || word == "SEED") return by_option.at(option);
@@ -1052,6 +1052,7 @@ TEST_F(Cli, EveryReadmeCommandLineRuns) {
   ASSERT_EQ(in_fixture("example sphere --levels 3 -o sphere.ply"), 0);
   ASSERT_EQ(in_fixture("segment venus.off -o out"), 0);
   ASSERT_EQ(in_fixture("analyze venus.off -o venus-wavelets"), 0);
+  ASSERT_EQ(in_fixture("remesh armadillo.off -o armadillo-sr.ply"), 0);
   int runs = 0;
   for (const std::string& line : lines)
     for (bool full : {false, true}) {
@@ -1165,9 +1166,11 @@ TEST_F(Cli, RemeshRunsNameTheOriginalAndTheRemeshedCopy) {
   EXPECT_EQ(summary["original_faces"], 4);
   EXPECT_EQ(summary["remeshed_faces"], 256);
   EXPECT_TRUE(summary["parameters"]["threshold"].is_null());
+  // The tetrahedron's remeshing is flat between its corners: its details are zero, its one feature constant, so
+  // one class for all (a class name either way).
   for (const auto& region : summary["levels"][2]["region_list"]) {
     const std::string c = region["roughness_class"];
-    EXPECT_TRUE(c == "rough" || c == "smooth") << c;
+    EXPECT_TRUE(c == "rough" || c == "smooth" || c == "all") << c;
   }
   const std::string page = slurp(out / "report.html");
   for (const char* id : {"rugosa-blob-original", "rugosa-blob-remeshed", "id=\"remesh-section\""})

@@ -188,6 +188,11 @@ TEST(Roughness, NamesAndLevels) {
   const std::vector<double> n = normalize_min_max(std::vector<double>{2, 4, 3});
   EXPECT_EQ(n, (std::vector<double>{0, 1, 0.5}));
   EXPECT_EQ(normalize_min_max(std::vector<double>{7, 7}), (std::vector<double>{0, 0}));
+  // Nearly constant, as rounding leaves a measure that says nothing: not stretched into noise.
+  EXPECT_EQ(normalize_min_max(std::vector<double>{1, 1 + 1e-12, 1 - 1e-12}), (std::vector<double>{0, 0, 0}));
+  EXPECT_EQ(normalize_min_max(std::vector<double>{0, 3e-13, 1e-13}), (std::vector<double>{0, 0, 0}));
+  EXPECT_EQ(normalize_min_max(std::vector<double>{1e6, 1e6 + 1e-4}), (std::vector<double>{0, 0}));
+  EXPECT_EQ(normalize_min_max(std::vector<double>{0, 1e-6}), (std::vector<double>{0, 1}));
 }
 
 TEST(Roughness, FastLog1pAndAtan2AgreeWithLibm) {

@@ -77,7 +77,9 @@ std::vector<double> edge_to_vertex_mean(const MeshTopology& topology, std::span<
 std::vector<std::vector<double>> edge_to_vertex_means(const MeshTopology& topology,
                                                       std::span<const std::span<const double>> edge_values);
 
-/// Min-max scaling to [0, 1]; all zeros when the values are constant.
+/// Min-max scaling to [0, 1]; all zeros when the values are constant, or nearly: spread over at most 1e-9 of
+/// max(1, |min|, |max|) (the measures are dimensionless), so that a measure that says nothing (the polar angle of
+/// details along the normal, rounding apart) is not stretched into noise.
 std::vector<double> normalize_min_max(std::span<const double> values);
 
 /// normalize_min_max() of each list (one thread per half of the lists, for large lists).
