@@ -98,7 +98,7 @@ struct StayNearFilter {
     const Vec3 q = to_vec(*op);
     // A face of the input at one of the edge's ends: where the closest points are, to start the searches from.
     const Index hint = (*face_at)[profile.v0().idx()];
-    if (!near_surface(q, hint)) return {};
+    if (!near_surface(q, profile, hint)) return {};
     const auto& vpm = profile.vertex_point_map();
     const auto& triangles = profile.triangles();
     thread_local std::vector<std::array<Vec3, 3>> star;
@@ -108,7 +108,7 @@ struct StayNearFilter {
     if (profile.right_face_exists()) ++it;
     for (; it != triangles.end(); ++it) {  // v1 is the vertex placed at op
       const Vec3 a = to_vec(get(vpm, it->v0)), c = to_vec(get(vpm, it->v2));
-      if (!near_surface((a + q + c) / 3.0, hint)) return {};
+      if (!near_surface((a + q + c) / 3.0, profile, hint)) return {};
       star.push_back({a, q, c});
     }
     // Every input vertex the two ends stand for must stay near the faces around the new point: a tip flattened
@@ -124,8 +124,18 @@ struct StayNearFilter {
       }
     return op;
   }
-  bool near_surface(const Vec3& x, Index hint) const {
-    return (surface->closest(x, hint).point - x).squaredNorm() <= tolerance * tolerance;
+  // Within tolerance of the input: first of the input vertices the edge's ends stand for (a few of them: they lie
+  // on the input, so one near enough settles it without a search, as it does for most collapses, whose edges
+  // are far shorter than the tolerance), then by the closest point.
+  template <class Profile>
+  bool near_surface(const Vec3& x, const Profile& profile, Index hint) const {
+    const double t2 = tolerance * tolerance;
+    for (const auto v : {profile.v0(), profile.v1()}) {
+      int looked = 0;
+      for (Index i = represented->head[v.idx()]; i != kInvalidIndex && looked < 8; i = represented->next[i], ++looked)
+        if (((*input)[i] - x).squaredNorm() <= t2) return true;
+    }
+    return (surface->closest(x, hint).point - x).squaredNorm() <= t2;
   }
 };
 
