@@ -344,7 +344,10 @@ class Report {
         ['output', `${r.output?.vertices?.toLocaleString()} vertices, ${r.output?.faces?.toLocaleString()} faces`],
         ['Hausdorff distance', `max ${fmt(hd.max)}%, RMS ${fmt(hd.rms)}% of the bounding-box diagonal (original to remeshed ${fmt(hd.input_to_output_max)}%, remeshed to original ${fmt(hd.output_to_input_max)}%)`],
         ['flipped faces', r.flipped_faces], ['degenerate faces', r.degenerate_faces],
+        ['uniformity', `local edge lengths within ${fmt(r.edge_length_ratio)}x (95th over 5th percentile)`],
+        ['details', `${fmt(r.tangential_percent)}% tangential (of the coefficient lengths)`],
         ['topology', `${topo(t.output)} (original: ${topo(t.input)})`],
+        ['targets missed', (r.missed_targets || []).length ? r.missed_targets.join('; ') : 'none'],
         ['seconds', fmt(s.seconds?.remesh)],
       ];
       $('remesh').innerHTML = `<tbody>${rows.map(([k, v]) => `<tr><th>${esc(k)}</th><td>${esc(v)}</td></tr>`).join('')}</tbody>`;
