@@ -25,18 +25,13 @@ for m in "${meshes[@]}"; do
     echo "| $name | | | | | | | | | $seconds | $((kib / 1024)) | refused (exit $code): $why |"
     continue
   fi
-  /usr/bin/python3 - "$name" "$tmp/out.json" "$seconds" "$kib" "$m" <<'PY'
+  /usr/bin/python3 - "$name" "$tmp/out.json" "$seconds" "$kib" <<'PY'
 import json, sys
-name, path, seconds, kib, mesh = sys.argv[1:]
+name, path, seconds, kib = sys.argv[1:]
 j = json.load(open(path))
-faces_in = None
-with open(mesh) as f:
-    words = f.read(4096).split()
-    i = 1 if words[0] == "OFF" else 0
-    faces_in = int(words[i + 1]) if words[0].startswith("OFF") else None
 h = j["hausdorff_percent_of_diagonal"]
 missed = "; ".join(j["missed_targets"]) or "none"
-print(f"| {name} | {faces_in} | {j['output']['faces']} | {j['levels']} | {j['edge_length_ratio']:.2f} | "
+print(f"| {name} | {j['input']['faces']} | {j['output']['faces']} | {j['levels']} | {j['edge_length_ratio']:.2f} | "
       f"{j['tangential_percent']:.2f} | {h['max']:.3f} | {h['rms']:.4f} | {j['flipped_faces']} | {seconds} | "
       f"{int(kib) // 1024} | {missed} |")
 PY

@@ -32,7 +32,7 @@ void add_remesh_command(CLI::App& app) {
     const MeshFile file = read_mesh(s->input, {.triangulate = s->triangulate});
     const TriangleMesh input = remesh_input(file, s->input, s->remesh);
     const RemeshResult r = remesh_with_progress(input, file, s->input, s->remesh.options());
-    const nlohmann::ordered_json report = remesh_report(input, r, s->remesh.targets());
+    const nlohmann::ordered_json report = remesh_report(input, r, s->remesh.targets(input.num_faces()));
     check_targets(report, s->input, s->remesh);
     write_mesh(s->output, r.mesh);
     if (s->json)

@@ -155,7 +155,7 @@ void run_segment(const SegmentSettings& s) {
   }
   const int J = seg.hierarchy.depth();
   // The report's recovered depth is the one segment() found: no second recovery.
-  const nlohmann::ordered_json remesh_json = remeshed ? remesh_report(file.mesh, *remeshed, s.remesh_flags.targets(), J) : nullptr;
+  const nlohmann::ordered_json remesh_json = remeshed ? remesh_report(file.mesh, *remeshed, s.remesh_flags.targets(file.mesh.num_faces()), J) : nullptr;
   if (remeshed && !remesh_json["missed_targets"].empty())
     check_targets(remesh_json, s.remeshed.empty() ? s.mesh : s.remeshed, s.remesh_flags);
   int color_level = s.color_level >= 0 ? s.color_level : std::max(0, J - 2);

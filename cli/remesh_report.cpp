@@ -25,9 +25,10 @@ RemeshOptions RemeshFlags::options() const {
           .predict = parse_prediction(predict)};
 }
 
-RemeshTargets RemeshFlags::targets() const {
+RemeshTargets RemeshFlags::targets(std::size_t input_faces) const {
   RemeshTargets t;
   if (max_hausdorff > 0) t.max_percent = max_hausdorff;
+  t.faces = faces > 0 ? faces : base_faces == 0 && levels == 0 ? input_faces : 0;
   return t;
 }
 
@@ -175,7 +176,8 @@ nlohmann::ordered_json remesh_report(const TriangleMesh& input, const RemeshResu
                                  count_of(vo.components, "component"), count_of(vo.boundary_loops, "boundary loop"),
                                  vi.genus, count_of(vi.components, "component"),
                                  count_of(vi.boundary_loops, "boundary loop")));
-  return {{"levels", r.levels},
+  return {{"input", {{"vertices", input.num_vertices()}, {"faces", input.num_faces()}}},
+          {"levels", r.levels},
           {"recovered_levels", recovered_levels},
           {"base",
            {{"vertices", r.base.num_vertices()},

@@ -21,7 +21,9 @@ struct RemeshFlags {
   std::string predict = "midpoint";
   bool strict = false, drop_outliers = false;
   RemeshOptions options() const;
-  RemeshTargets targets() const;  ///< the defaults, with --max-hausdorff as the distance target
+  /// The defaults, with --max-hausdorff as the distance target, and the size asked for (--faces, or the input's
+  /// `input_faces` when neither --base-faces nor --levels sets it).
+  RemeshTargets targets(std::size_t input_faces) const;
 };
 
 /// Adds the remeshing options to `cmd`; `prefix` ("" or "remesh-") goes before the names that would be ambiguous

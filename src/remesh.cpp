@@ -979,6 +979,10 @@ std::vector<std::string> RemeshResult::missed_targets(const RemeshTargets& targe
   if (quality.edge_length_ratio > targets.edge_length_ratio)
     missed.push_back(fmt::format("edge lengths vary {:.3g}x (95th over 5th percentile), above {:g}x",
                                  quality.edge_length_ratio, targets.edge_length_ratio));
+  if (targets.faces > 0 && (2 * std::size_t{mesh.num_faces()} < targets.faces || mesh.num_faces() > 2 * targets.faces))
+    missed.push_back(fmt::format("{} faces, {:.2g}x the {} asked for, outside 0.5x to 2x", mesh.num_faces(),
+                                 static_cast<double>(mesh.num_faces()) / static_cast<double>(targets.faces),
+                                 targets.faces));
   if (tangential_percent > targets.tangential_percent)
     missed.push_back(fmt::format("details {:.3g}% tangential, above {:g}%", tangential_percent,
                                  targets.tangential_percent));

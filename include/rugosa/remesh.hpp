@@ -68,6 +68,7 @@ struct RemeshTargets {
   double rms_percent = 0.05;       ///< its root mean square, % of the diagonal
   double edge_length_ratio = 2.5;  ///< RemeshQuality::edge_length_ratio
   double tangential_percent = 5;   ///< RemeshResult::tangential_percent
+  std::size_t faces = 0;           ///< the output's size asked for: 0.5x to 2x of it (0: no size target)
 };
 
 /// How far a remeshed surface is from the input, by sampling both (vertices, face centroids and edge
