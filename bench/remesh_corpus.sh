@@ -2,7 +2,8 @@
 # The remeshing over every mesh of CGAL's demo data (scripts/fetch-cgal-data.sh), with the defaults a user gets:
 # one Markdown row per mesh (input and output faces, levels, edge-length p95/p5, tangential share, Hausdorff
 # max and RMS, flipped faces, seconds, peak memory), or why it was refused. Polygons are triangulated.
-# Usage: bench/remesh_corpus.sh RUGOSA_BINARY [MESH ...]   (default: every demo mesh)
+# Usage: [REMESH_OPTIONS="--predict zorin"] bench/remesh_corpus.sh RUGOSA_BINARY [MESH ...]
+#   (default: every demo mesh; REMESH_OPTIONS go to every `rugosa remesh`)
 set -uo pipefail
 rugosa=$1
 shift
@@ -15,7 +16,7 @@ echo "| mesh | input faces | output faces | levels | edge p95/p5 | tangential % 
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
 for m in "${meshes[@]}"; do
   name=$(basename "$m")
-  /usr/bin/time -f "%e %M" -o "$tmp/time" timeout 300 "$rugosa" remesh "$m" -o "$tmp/out.ply" --json --triangulate \
+  /usr/bin/time -f "%e %M" -o "$tmp/time" timeout 300 "$rugosa" remesh "$m" -o "$tmp/out.ply" --json --triangulate ${REMESH_OPTIONS:-} \
     > "$tmp/out.json" 2> "$tmp/err"
   code=$?
   read -r seconds kib < <(tail -1 "$tmp/time")

@@ -32,7 +32,11 @@ void add_remesh_command(CLI::App& app) {
     const MeshFile file = read_mesh(s->input, {.triangulate = s->triangulate});
     const TriangleMesh input = remesh_input(file, s->input, s->remesh);
     const RemeshResult r = remesh_with_progress(input, file, s->input, s->remesh.options());
-    const nlohmann::ordered_json report = remesh_report(input, r, s->remesh.targets(input.num_faces()));
+    nlohmann::ordered_json report = remesh_report(input, r, s->remesh.targets(input.num_faces()));
+    // The paper's setting, a Butterfly-built normal mesh analysed by midpoints: how tangential its details are
+    // to the default analysis.
+    if (s->remesh.predict != "midpoint")
+      report["tangential_percent_under_midpoint_analysis"] = tangential_percent(r.mesh, Prediction::Midpoint);
     check_targets(report, s->input, s->remesh);
     write_mesh(s->output, r.mesh);
     if (s->json)
