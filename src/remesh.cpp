@@ -411,10 +411,16 @@ struct Faithful {
       return faithful_to((*input)[i], x[t[0]], x[t[1]], x[t[2]], tolerance);
     });
   }
-  // The points of `vertices` near `before` (at positions x) are near `after` (at the same positions).
-  bool keeps(std::initializer_list<Index> vertices, std::vector<Triangle> before, std::vector<Triangle> after,
-             const std::vector<Vec3>& x) const {
-    return keeps_between(vertices, before, x, after, x);
+  // The points of `vertices` near `before` are near `after` (faces at positions x).
+  bool keeps(std::initializer_list<Index> vertices, const std::vector<Triangle>& before,
+             const std::vector<Triangle>& after, const std::vector<Vec3>& x) const {
+    if (empty()) return true;
+    for (Index v : vertices) {
+      if (v >= points->size()) continue;  // a vertex the repair added
+      for (Index i : (*points)[v])
+        if (within(i, x, before) && !within(i, x, after)) return false;
+    }
+    return true;
   }
   // The points of `vertices` near `faces` (at positions x), into `out`.
   void near(const std::vector<Index>& vertices, const std::vector<Triangle>& faces, const std::vector<Vec3>& x,
@@ -431,18 +437,6 @@ struct Faithful {
                 const std::vector<Vec3>& x) const {
     return std::all_of(input_vertices.begin(), input_vertices.end(),
                        [&](Index i) { return within(i, x, faces); });
-  }
-  template <class Vertices>
-  bool keeps_between(const Vertices& vertices, const std::vector<Triangle>& before, const std::vector<Vec3>& xb,
-                     const std::vector<Triangle>& after, const std::vector<Vec3>& xa) const {
-    if (empty()) return true;
-    for (Index v : vertices) {
-      if (v >= points->size()) continue;  // a vertex the repair added
-      for (Index i : (*points)[v]) {
-        if (within(i, xb, before) && !within(i, xa, after)) return false;
-      }
-    }
-    return true;
   }
 };
 
