@@ -8,6 +8,7 @@
 //   Cignoni, Rocchini & Scopigno, "Metro: measuring error on simplified surfaces", CGF 1998 (the two-sided
 //     sampled distance, as CGAL's approximate_Hausdorff_distance also computes it).
 
+#include "manifold_check.hpp"
 #include "parallel.hpp"
 #include "remesh_internal.hpp"
 
@@ -654,13 +655,10 @@ RemeshResult remesh_once(const TriangleMesh& input, const Surface& surface, std:
                          std::size_t target = 0) {
   if (options.progress) options.progress(0);
   // The decimation stays within half the Hausdorff target of the input (a quarter of 1% without a target).
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (const Triangle& t : input.triangles)
-    for (Index v : t) lo = lo.cwiseMin(input.positions[v]), hi = hi.cwiseMax(input.positions[v]);
   // A base size the caller gave is met whatever the distance (the quality report tells it); the relaxation
   // keeps within the tolerance all the same.
   const double percent = options.max_hausdorff_percent > 0 ? options.max_hausdorff_percent : 0.5;
-  const double tolerance = 0.5 * percent / 100 * (hi - lo).norm();
+  const double tolerance = 0.5 * percent / 100 * surface.diagonal();
   constexpr double kAnyDistance = std::numeric_limits<double>::infinity();
   Base base = make_base(input, surface, tolerance, options.base_faces > 0 ? kAnyDistance : tolerance, base_faces,
                         options.levels, keep);
@@ -892,7 +890,8 @@ void check_remesh_input(const TriangleMesh& input) {
   require_manifold(input, "the mesh to remesh");
   require_no_far_outliers(input);
   require_remeshable_size(input);
-  if (validate(input).inconsistent_orientation_edges > 0) {
+  // A mesh whose every edge pairs two opposite half-edges is oriented; any other is turned where it can be.
+  if (!detail::clearly_manifold(input)) {
     TriangleMesh copy = input;
     if (!orient_consistently(copy)) throw MeshError("not orientable: no orientation of the faces agrees along every edge");
   }
@@ -1007,7 +1006,7 @@ RemeshResult remesh(const TriangleMesh& input_mesh, const RemeshOptions& options
   require_remeshable_size(input_mesh);
   // Faces listed in any orientation (a shuffled file) are turned to agree; the output follows them.
   std::optional<TriangleMesh> oriented;
-  if (validate(input_mesh).inconsistent_orientation_edges > 0) {
+  if (!detail::clearly_manifold(input_mesh)) {  // oriented when it is (its half-edges pair up in opposite ways)
     oriented = input_mesh;
     if (!orient_consistently(*oriented)) throw MeshError("not orientable: no orientation of the faces agrees along every edge");
   }

@@ -56,12 +56,15 @@ class Surface {
   // nothing when the input has no boundary. \pre constructed with_normals
   std::optional<Vec3> closest_on_boundary(const Vec3& p) const;
   const TriangleMesh& mesh() const { return mesh_; }
+  /// The diagonal of the bounding box of the vertices that faces use.
+  double diagonal() const { return diagonal_; }
 
  private:
   struct Rays;  // CGAL's AABB tree, kept out of this header
   void prepare_normals();
 
   const TriangleMesh& mesh_;
+  double diagonal_ = 0;
   ClosestPointTree nearest_;
   std::unique_ptr<Rays> rays_;
   std::unique_ptr<ClosestPointTree> boundary_;  // over the boundary edges, as triangles (a, b, b)

@@ -12,6 +12,7 @@
 #include <CGAL/Simple_cartesian.h>
 
 #include <cmath>
+#include <limits>
 
 namespace rugosa::detail {
 namespace {
@@ -33,6 +34,10 @@ struct Surface::Rays {
 };
 
 Surface::Surface(const TriangleMesh& mesh, bool with_rays, bool with_normals) : mesh_(mesh), nearest_(mesh) {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Triangle& t : mesh.triangles)
+    for (Index v : t) lo = lo.cwiseMin(mesh.positions[v]), hi = hi.cwiseMax(mesh.positions[v]);
+  diagonal_ = mesh.num_faces() > 0 ? (hi - lo).norm() : 0.0;
   if (with_rays) {
     rays_ = std::make_unique<Rays>();
     rays_->soup.reserve(mesh.num_faces());
