@@ -178,7 +178,9 @@ void run_segment(const SegmentSettings& s) {
       write_mesh(tmp / "remeshed.ply", mesh);
     }
     summary["subdivision_levels"] = J;
-    summary["parameters"] = {{"predict", s.predict}, {"update", s.update}, {"features", s.features},
+    std::vector<std::string> features;  // those used: on a remeshing the default differs from --features
+    for (const Measure m : o.features) features.push_back(measure_name(m));
+    summary["parameters"] = {{"predict", s.predict}, {"update", s.update}, {"features", features},
                              {"weights", s.weights}, {"clusters", o.auto_clusters ? nlohmann::ordered_json("auto") : nlohmann::ordered_json(o.kmeans.clusters)}, {"regions", s.regions},
                              {"threshold", s.threshold >= 0 ? nlohmann::ordered_json(s.threshold) : nlohmann::ordered_json()},
                              {"auto_threshold", s.auto_threshold},

@@ -697,6 +697,7 @@ TEST_F(Cli, RemeshSizeTargetsOutliersAndReuse) {
   const auto summary = nlohmann::json::parse(slurp(seg / "summary.json"));
   EXPECT_EQ(summary["remesh"]["output"]["faces"], report["output"]["faces"]);
   EXPECT_EQ(summary["remesh"]["levels"], report["levels"]);
+  EXPECT_EQ(summary["parameters"]["features"], nlohmann::json::array({"log_norm"}));  // a remeshing's default
   EXPECT_EQ(run("segment \"" + sphere.string() + "\" --remeshed \"" + out.string() + "\" --remesh -o \"" +
                 (dir_ / "both").string() + "\"").code, 2);
   // A file without levels is no remeshing.
