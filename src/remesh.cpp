@@ -486,38 +486,36 @@ void relax_base(TriangleMesh& base, const Surface& surface, int levels, const st
         }
       }
     }
-    std::vector<std::vector<Index>> faces_of(x.size());
-    for (Index f = 0; f < base.num_faces(); ++f)
-      for (Index v : base.triangles[f]) faces_of[v].push_back(f);
     const MeshTopology flipped = build_topology(base);
+    std::vector<Vec3> own;  // the normals of a vertex's faces before it moves
+    std::vector<Triangle> around;
+    std::vector<Index> ring, near_before;
     for (Index v = 0; v < x.size(); ++v) {
-      if (rim[v] || (!fixed.empty() && fixed[v]) || faces_of[v].empty()) continue;
+      const auto faces = flipped.faces_of(v);
+      if (rim[v] || (!fixed.empty() && fixed[v]) || faces.empty()) continue;
       Vec3 centroid = Vec3::Zero(), normal = Vec3::Zero();
       const auto star = flipped.edges_of(v);
       for (Index e : star) centroid += x[flipped.other_vertex(e, v)];
       centroid /= static_cast<double>(star.size());
-      for (Index f : faces_of[v]) normal += raw_normal(x, base.triangles[f]);
+      own.clear();
+      around.clear();
+      for (Index f : faces) {
+        own.push_back(raw_normal(x, base.triangles[f]));
+        around.push_back(base.triangles[f]);
+        normal += own.back();
+      }
       if (!(normal.squaredNorm() > 0)) continue;
       normal.normalize();
       const Vec3 before = x[v];
       const Vec3 step = centroid - before;
       const Vec3 target = before + step - step.dot(normal) * normal;
-      thread_local std::vector<Vec3> own;
-      own.clear();
-      for (Index f : faces_of[v]) own.push_back(raw_normal(x, base.triangles[f]));
-      thread_local std::vector<Triangle> around;
-      thread_local std::vector<Index> ring, near_before;
-      around.clear();
-      for (Index f : faces_of[v]) around.push_back(base.triangles[f]);
       ring.assign(1, v);
       for (Index e : star) ring.push_back(flipped.other_vertex(e, v));
       faithful.near(ring, around, x, near_before);
       x[v] = surface.closest_facing(target, normal).point;
       bool ok = faithful.all_near(near_before, around, x);
-      for (std::size_t i = 0; i < faces_of[v].size() && ok; ++i) {
-        const Triangle& t = base.triangles[faces_of[v][i]];
-        ok = !folds(x, t, own[i], 0, 0.5) && !bad(t);
-      }
+      for (std::size_t i = 0; i < around.size() && ok; ++i)
+        ok = !folds(x, around[i], own[i], 0, 0.5) && !bad(around[i]);
       if (!ok) x[v] = before;
     }
   }
