@@ -929,9 +929,11 @@ TEST_F(Cli, AnInterruptedRunLeavesNoPartialOutput) {
     // Wait until the scratch folder next to the output holds files, then interrupt.
     bool seen = false;
     for (int i = 0; i < 60000 && !seen; ++i) {
-      for (const auto& e : fs::directory_iterator(dir_))
+      // The run may remove a scratch folder between listing and looking into it: that one is not seen.
+      std::error_code ec;
+      for (const auto& e : fs::directory_iterator(dir_, ec))
         if (e.path().filename().string().rfind("." + out.filename().string() + ".tmp-", 0) == 0 &&
-            e.is_directory() && !fs::is_empty(e.path()))
+            fs::is_directory(e.path(), ec) && !fs::is_empty(e.path(), ec) && !ec)
           seen = true;
       if (!seen) ::usleep(1000);
     }
