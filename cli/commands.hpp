@@ -31,6 +31,7 @@ void add_info_command(CLI::App& app);
 void add_check_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_example_command(CLI::App& app);
+void add_roughen_command(CLI::App& app);
 void add_coarsen_command(CLI::App& app);
 void add_analyze_command(CLI::App& app);
 void add_synthesize_command(CLI::App& app);

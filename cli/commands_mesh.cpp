@@ -1,4 +1,4 @@
-// Subcommands on plain meshes: info, check, convert, example.
+// Subcommands on plain meshes: info, check, convert, example, roughen.
 
 #include "commands.hpp"
 
@@ -204,6 +204,33 @@ void run_example(const ExampleSettings& s) {
              count_of(ex.mesh.num_faces(), "face"), count_of(ex.levels, "level"), truth.string());
 }
 
+struct RoughenSettings {
+  std::string mesh, output;
+  RoughenOptions options;
+  std::string dense_axis = "x", rough_axis = "y";
+  bool triangulate = false;
+};
+
+void run_roughen(RoughenSettings s) {
+  const MeshFile file = read_mesh(s.mesh, {.triangulate = s.triangulate});
+  prepare_mesh_output(s.output);
+  s.options.dense_axis = s.dense_axis[0] - 'x';
+  s.options.rough_axis = s.rough_axis[0] - 'x';
+  RoughenedMesh r;
+  try {
+    r = roughen(file.mesh, s.options);
+  } catch (const MeshError& e) {
+    throw MeshError(s.mesh + ": " + e.what());
+  }
+  std::filesystem::path truth = s.output;
+  truth.replace_extension(".truth.seg");
+  write_mesh(s.output, r.mesh);
+  write_labels(truth, r.face_truth);
+  fmt::print("wrote {} ({}, {}; noise of {:.4g} on the rough side) and {}\n", s.output,
+             count_of(r.mesh.num_vertices(), "vertex"), count_of(r.mesh.num_faces(), "face"), r.amplitude,
+             truth.string());
+}
+
 struct CheckSettings {
   std::string mesh, stage = "pipeline";
   bool triangulate = false;
@@ -337,6 +364,35 @@ void add_example_command(CLI::App& app) {
       ->default_val(ExampleOptions{}.tangential)
       ->check(CLI::NonNegativeNumber);
   cmd->callback([s] { run_example(*s); });
+}
+
+void add_roughen_command(CLI::App& app) {
+  auto s = std::make_shared<RoughenSettings>();
+  CLI::App* cmd = app.add_subcommand(
+      "roughen", "Retriangulate a mesh unevenly and add normal noise on one side, writing the truth OUT.truth.seg");
+  cmd->add_option("mesh", s->mesh, "Input mesh")->required();
+  cmd->add_option("-o,--output", s->output, "Output mesh (.ply .off .obj .stl)")->required();
+  const RoughenOptions d;
+  cmd->add_option("--refine", s->options.refine,
+                  "The dense side's edges are at most the input's mean edge length over this")
+      ->default_val(d.refine)
+      ->check(CLI::Range(1.0, 64.0));
+  cmd->add_option("--random-splits", s->options.random_splits, "Share of the input's edges split at random")
+      ->default_val(d.random_splits)
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--amplitude", s->options.amplitude,
+                  "Noise amplitude along the normal on the rough side, in the input's mean edge lengths")
+      ->default_val(d.amplitude)
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--dense-axis", s->dense_axis, "The dense side: above the centroid along x, y or z")
+      ->default_val("x")
+      ->check(CLI::IsMember({"x", "y", "z"}));
+  cmd->add_option("--rough-axis", s->rough_axis, "The rough side: above the centroid along x, y or z")
+      ->default_val("y")
+      ->check(CLI::IsMember({"x", "y", "z"}));
+  cmd->add_option("--seed", s->options.seed, "Seed of the random splits and the noise")->default_val(1);
+  add_triangulate_flag(cmd, s->triangulate);
+  cmd->callback([s] { run_roughen(*s); });
 }
 
 }  // namespace rugosa::cli

@@ -33,7 +33,9 @@ struct SegmentSettings {
   std::string clusters = "2";  // K, or auto
   int regions = 10, color_level = -1;
   double min_region_area = MergeOptions{}.min_area_fraction;
-  std::string classify = "kmeans";
+  std::string classify = "absolute";
+  std::string coefficient_scale = "local";
+  bool paper = false;  // the paper's pipeline: K-means, per-level scaling, Lavoue's D_ij
   double rough_above = SegmentOptions{}.rough_above;
   std::uint64_t seed = 1;
   double threshold = -1;
@@ -110,7 +112,8 @@ void run_segment(const SegmentSettings& s) {
     remeshed = reuse_remeshing(file.mesh, s.remeshed, s.triangulate);
   }
   const TriangleMesh& mesh = remeshed ? remeshed->mesh : file.mesh;
-  SegmentOptions o;
+  // --paper: the paper's merging (the rest of it is in the settings, so that flags given beside it win).
+  SegmentOptions o = s.paper ? paper_segment_options() : SegmentOptions{};
   o.lifting.predict = parse_prediction(s.predict);
   o.lifting.update = parse_update(s.update);
   o.features.clear();
@@ -127,6 +130,7 @@ void run_segment(const SegmentSettings& s) {
   o.merge.automatic_threshold = s.auto_threshold;
   o.merge.min_area_fraction = s.min_region_area;
   o.classify = parse_classification(s.classify);
+  o.roughness.scale = parse_coefficient_scale(s.coefficient_scale);
   o.rough_above = s.rough_above;
   // The absolute scale is kept beside the other measures, for the region table, whenever it is the classes' scale.
   if (o.classify == Classification::Absolute) o.kept_measures.push_back(Measure::NormalRoughness);
@@ -178,14 +182,18 @@ void run_segment(const SegmentSettings& s) {
       write_mesh(tmp / "remeshed.ply", mesh);
     }
     summary["subdivision_levels"] = J;
-    std::vector<std::string> features;  // those used: on a remeshing the default differs from --features
-    for (const Measure m : o.features) features.push_back(measure_name(m));
+    // Those used: on a remeshing the default differs from --features, and the absolute scale has its own.
+    std::vector<std::string> features;
+    if (o.classify == Classification::Absolute) features.push_back(measure_name(Measure::NormalRoughness));
+    else
+      for (const Measure m : o.features) features.push_back(measure_name(m));
     summary["parameters"] = {{"predict", s.predict}, {"update", s.update}, {"features", features},
                              {"weights", s.weights}, {"clusters", o.auto_clusters ? nlohmann::ordered_json("auto") : nlohmann::ordered_json(o.kmeans.clusters)}, {"regions", s.regions},
                              {"threshold", s.threshold >= 0 ? nlohmann::ordered_json(s.threshold) : nlohmann::ordered_json()},
                              {"auto_threshold", s.auto_threshold},
                              {"merge_descriptor", s.merge_descriptor}, {"seed", s.seed}, {"classify", s.classify},
                              {"rough_above", s.classify == "absolute" ? nlohmann::ordered_json(s.rough_above) : nlohmann::ordered_json()},
+                             {"coefficient_scale", s.coefficient_scale}, {"paper", s.paper},
                              {"color_level", color_level}};
     summary["seconds"] = {{"read", seconds_read}, {"hierarchy", seg.seconds_hierarchy}, {"analysis", seg.seconds_analysis}};
     if (remeshed) summary["seconds"]["remesh"] = seconds_remesh;
@@ -336,6 +344,9 @@ void run_segment(const SegmentSettings& s) {
                count_of(L.clustering.count, "cluster"),
                s.clusters == "auto" && L.cluster_choice.clusters == 1
                    ? fmt::format(" (nothing rough: under 1% of the vertices above --rough-above {:g})", s.rough_above)
+               : o.classify == Classification::Absolute &&
+                       std::find(L.clustering.label.begin(), L.clustering.label.end(), 1) == L.clustering.label.end()
+                   ? fmt::format(" (nothing rough: no vertex above --rough-above {:g})", s.rough_above)
                    : "",
                count_of(L.merged.regions.count, "region"),
                L.merged.below_target > 0
@@ -359,11 +370,20 @@ void add_segment_command(CLI::App& app) {
       ->default_val(MergeOptions{}.min_area_fraction)
       ->check(CLI::Range(0.0, 0.5));
   cmd->add_option("--classify", s->classify,
-                  "kmeans: classes from K-means on the features, relative to each mesh (the paper); absolute: rough "
-                  "where normal_roughness (normal details beyond the smooth surface, over the edge length) is above "
-                  "--rough-above, the same scale on every mesh and level")
+                  "absolute: rough where normal_roughness (normal details beyond the smooth surface, over the edge "
+                  "length) is above --rough-above, the same scale on every mesh and level; kmeans: classes from "
+                  "K-means on --features, relative to each mesh (the paper)")
       ->check(CLI::IsMember({"kmeans", "absolute"}))
-      ->default_val("kmeans");
+      ->default_val("absolute");
+  cmd->add_option("--coefficient-scale", s->coefficient_scale,
+                  "local: each wavelet coefficient rescaled to its level's mean edge length before the norm "
+                  "measures, so that triangle size does not show in them; paper: as they are")
+      ->check(CLI::IsMember({"local", "paper"}))
+      ->default_val("local");
+  cmd->add_flag("--paper", s->paper,
+                "The paper's pipeline: --classify kmeans --clusters 2 --features log_norm,angle_half "
+                "--coefficient-scale paper --min-region-area 0, and Lavoue's D_ij for merging (flags given "
+                "beside it win)");
   cmd->add_option("--rough-above", s->rough_above, "The bound of --classify absolute")
       ->default_val(SegmentOptions{}.rough_above)
       ->check(CLI::NonNegativeNumber);
@@ -426,6 +446,17 @@ void add_segment_command(CLI::App& app) {
   add_view_options(cmd, s->up, s->view);
   cmd->callback([s, cmd] {
     s->features_given = cmd->count("--features") > 0;
+    if (s->paper) {
+      auto unless_given = [&](const char* flag, auto& field, auto value) {
+        if (cmd->count(flag) == 0) field = value;
+      };
+      unless_given("--classify", s->classify, "kmeans");
+      unless_given("--clusters", s->clusters, "2");
+      unless_given("--coefficient-scale", s->coefficient_scale, "paper");
+      unless_given("--min-region-area", s->min_region_area, 0.0);
+      unless_given("--features", s->features, std::vector<std::string>{"log_norm", "angle_half"});
+      s->features_given = true;  // the paper's features, on a remeshing too
+    }
     run_segment(*s);
   });
 }

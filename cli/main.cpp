@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   rugosa::cli::add_check_command(app);
   rugosa::cli::add_convert_command(app);
   rugosa::cli::add_example_command(app);
+  rugosa::cli::add_roughen_command(app);
   rugosa::cli::add_coarsen_command(app);
   rugosa::cli::add_analyze_command(app);
   rugosa::cli::add_synthesize_command(app);

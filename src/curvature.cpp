@@ -80,17 +80,6 @@ void ball(const TriangleMesh& mesh, const MeshTopology& topo, Index v, double r,
 
 }  // namespace
 
-std::vector<Vec3> vertex_normals(const TriangleMesh& mesh) {
-  std::vector<Vec3> n(mesh.num_vertices(), Vec3::Zero());
-  for (const Triangle& t : mesh.triangles) {
-    const Vec3 a = (mesh.positions[t[1]] - mesh.positions[t[0]]).cross(mesh.positions[t[2]] - mesh.positions[t[0]]);
-    for (Index v : t) n[v] += a;  // |a| = 2 area: area weighting
-  }
-  for (Vec3& x : n)
-    if (x.squaredNorm() > 0) x.normalize();
-  return n;
-}
-
 CurvatureTensors curvature_tensors(const TriangleMesh& mesh, const MeshTopology& topo, const CurvatureOptions& options) {
   const Index nv = mesh.num_vertices();
   const std::vector<double> beta = dihedral_angles(mesh, topo);

@@ -226,3 +226,112 @@ Example make_example(ExampleShape kind, const ExampleOptions& options) {
 }
 
 }  // namespace rugosa
+
+namespace rugosa {
+namespace {
+
+// One pass of conforming splits: every marked edge gets its midpoint, and each face is cut into 2, 3 or 4
+// triangles by the marks on its edges (the red-green pattern), so the surface does not move and both faces of an
+// edge agree. Returns false when nothing was marked.
+bool split_marked_edges(TriangleMesh& mesh, const MeshTopology& topo, const std::vector<char>& marked) {
+  std::vector<Index> mid(topo.num_edges(), kInvalidIndex);
+  for (Index e = 0; e < topo.num_edges(); ++e)
+    if (marked[e]) {
+      mid[e] = mesh.num_vertices();
+      mesh.positions.push_back((mesh.positions[topo.edges[e][0]] + mesh.positions[topo.edges[e][1]]) / 2);
+    }
+  if (mesh.num_vertices() == static_cast<Index>(topo.num_vertices())) return false;
+  std::vector<Triangle> out;
+  out.reserve(mesh.triangles.size() * 2);
+  for (Index f = 0; f < mesh.num_faces(); ++f) {
+    const Triangle t = mesh.triangles[f];
+    const std::array<Index, 3> m = {mid[topo.face_edges[f][0]], mid[topo.face_edges[f][1]], mid[topo.face_edges[f][2]]};
+    const int count = (m[0] != kInvalidIndex) + (m[1] != kInvalidIndex) + (m[2] != kInvalidIndex);
+    if (count == 0) {
+      out.push_back(t);
+    } else if (count == 3) {
+      out.push_back({t[0], m[0], m[2]});
+      out.push_back({m[0], t[1], m[1]});
+      out.push_back({m[2], m[1], t[2]});
+      out.push_back({m[0], m[1], m[2]});
+    } else {
+      // Rotate so that edge 0 (t[0], t[1]) is split and, with two splits, edge 1 (t[1], t[2]) is the other one.
+      int k = 0;
+      while (!(m[k] != kInvalidIndex && (count == 1 || m[(k + 1) % 3] != kInvalidIndex))) ++k;
+      const Index a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3], ab = m[k], bc = m[(k + 1) % 3];
+      if (count == 1) {
+        out.push_back({a, ab, c});
+        out.push_back({ab, b, c});
+      } else {
+        out.push_back({ab, b, bc});
+        // The quad (a, ab, bc, c) along its shorter diagonal.
+        const auto& p = mesh.positions;
+        if ((p[a] - p[bc]).squaredNorm() <= (p[ab] - p[c]).squaredNorm()) {
+          out.push_back({a, ab, bc});
+          out.push_back({a, bc, c});
+        } else {
+          out.push_back({a, ab, c});
+          out.push_back({ab, bc, c});
+        }
+      }
+    }
+  }
+  mesh.triangles = std::move(out);
+  return true;
+}
+
+}  // namespace
+
+RoughenedMesh roughen(const TriangleMesh& smooth, const RoughenOptions& o) {
+  if (!(o.refine >= 1.0)) throw InvalidArgument("roughen: refine must be at least 1");
+  if (!(o.random_splits >= 0.0 && o.random_splits <= 1.0))
+    throw InvalidArgument("roughen: random_splits must lie in [0, 1]");
+  if (!(o.amplitude >= 0.0)) throw InvalidArgument("roughen: the amplitude must be >= 0");
+  for (int axis : {o.dense_axis, o.rough_axis})
+    if (axis < 0 || axis > 2) throw InvalidArgument("roughen: an axis is 0, 1 or 2");
+  if (smooth.num_faces() == 0) throw MeshError("roughen: the mesh has no faces");
+  double length = 0;
+  Index edges = 0;
+  {
+    const MeshTopology topo = build_topology(smooth);
+    for (const auto& e : topo.edges) length += (smooth.positions[e[0]] - smooth.positions[e[1]]).norm();
+    edges = topo.num_edges();
+  }
+  length /= static_cast<double>(edges);
+  if (!(length > 0) || !std::isfinite(length)) throw MeshError("roughen: the mesh's edges have no length");
+  const Vec3 centre = surface_centroid(smooth);
+
+  RoughenedMesh r;
+  r.mesh = smooth;
+  const double limit = length / o.refine;
+  // Random splits first (on the input's edges only), then passes on the dense side until its edges are short
+  // enough. A split's new edges can be longer than the limit for a pass or two, so the cap leaves room.
+  const int passes = 8 + 2 * static_cast<int>(std::ceil(std::log2(o.refine)));
+  for (int pass = 0; pass <= passes; ++pass) {
+    const MeshTopology topo = build_topology(r.mesh);
+    std::vector<char> marked(topo.num_edges(), 0);
+    for (Index e = 0; e < topo.num_edges(); ++e) {
+      const Vec3& a = r.mesh.positions[topo.edges[e][0]];
+      const Vec3& b = r.mesh.positions[topo.edges[e][1]];
+      if (pass == 0)
+        marked[e] = 0.5 * (noise(o.seed ^ 0x9e3779b9ULL, e) + 1.0) < o.random_splits;
+      else
+        marked[e] = ((a + b) / 2)[o.dense_axis] > centre[o.dense_axis] && (a - b).norm() > limit;
+    }
+    if (!split_marked_edges(r.mesh, topo, marked) && pass > 0) break;
+  }
+
+  r.amplitude = o.amplitude * length;
+  const std::vector<Vec3> normals = vertex_normals(r.mesh);
+  r.vertex_truth.assign(r.mesh.num_vertices(), 0);
+  for (Index v = 0; v < r.mesh.num_vertices(); ++v)
+    if (r.mesh.positions[v][o.rough_axis] > centre[o.rough_axis]) r.vertex_truth[v] = 1;
+  r.face_truth.resize(r.mesh.num_faces());
+  for (Index f = 0; f < r.mesh.num_faces(); ++f)
+    r.face_truth[f] = face_centroid(r.mesh, f)[o.rough_axis] > centre[o.rough_axis] ? 1 : 0;
+  for (Index v = 0; v < r.mesh.num_vertices(); ++v)
+    if (r.vertex_truth[v]) r.mesh.positions[v] += r.amplitude * noise(o.seed, v) * normals[v];
+  return r;
+}
+
+}  // namespace rugosa

@@ -48,6 +48,17 @@ Vec3 face_normal(const TriangleMesh& mesh, Index f) {
   return len > 0.0 ? Vec3(n / len) : Vec3::Zero();
 }
 
+std::vector<Vec3> vertex_normals(const TriangleMesh& mesh) {
+  std::vector<Vec3> n(mesh.num_vertices(), Vec3::Zero());
+  for (const Triangle& t : mesh.triangles) {
+    const Vec3 a = (mesh.positions[t[1]] - mesh.positions[t[0]]).cross(mesh.positions[t[2]] - mesh.positions[t[0]]);
+    for (Index v : t) n[v] += a;  // |a| = 2 area: area weighting
+  }
+  for (Vec3& x : n)
+    if (x.squaredNorm() > 0) x.normalize();
+  return n;
+}
+
 TriangleMesh shuffled(const TriangleMesh& mesh, std::uint32_t seed, std::vector<Index>* new_vertex,
                       std::vector<Index>* new_face) {
   for (Index f = 0; f < mesh.num_faces(); ++f)

@@ -248,19 +248,32 @@ std::vector<double> normal_roughness(const TriangleMesh& level, const MeshTopolo
     const double n = face_normal[f].norm();
     if (n > 0) face_normal[f] /= n;
   }
-  std::vector<double> sum(level.num_vertices(), 0.0);
-  std::vector<Index> count(level.num_vertices(), 0);
+  std::vector<double> edge_value(topo.num_edges());
   for (Index e = 0; e < topo.num_edges(); ++e) {
     const auto [a, b] = topo.edges[e];
     const double length = (level.positions[a] - level.positions[b]).norm();
     Vec3 n = face_normal[topo.edge_faces[e][0]];
     if (topo.edge_faces[e][1] != kInvalidIndex) n += face_normal[topo.edge_faces[e][1]];
     const double nn = n.norm();
-    const double r = length > 0 && nn > 0 ? std::abs(smooth_details[e].dot(n / nn)) / length : 0.0;
-    for (Index v : {a, b}) sum[v] += r * r, ++count[v];
+    edge_value[e] = length > 0 && nn > 0 ? std::abs(smooth_details[e].dot(n / nn)) / length : 0.0;
   }
-  for (Index v = 0; v < level.num_vertices(); ++v) sum[v] = count[v] ? std::sqrt(sum[v] / count[v]) : 0.0;
-  return sum;
+  // CSR of each vertex's edge values, then the median of each (the lower middle for an even count).
+  std::vector<Index> offset(level.num_vertices() + 1, 0);
+  for (const auto& [a, b] : topo.edges) ++offset[a + 1], ++offset[b + 1];
+  for (Index v = 0; v < level.num_vertices(); ++v) offset[v + 1] += offset[v];
+  std::vector<double> values(offset.back());
+  std::vector<Index> fill(offset.begin(), offset.end() - 1);
+  for (Index e = 0; e < topo.num_edges(); ++e)
+    for (Index v : topo.edges[e]) values[fill[v]++] = edge_value[e];
+  std::vector<double> median(level.num_vertices(), 0.0);
+  for (Index v = 0; v < level.num_vertices(); ++v) {
+    const auto first = values.begin() + offset[v], last = values.begin() + offset[v + 1];
+    if (first == last) continue;
+    const auto middle = first + (last - first - 1) / 2;
+    std::nth_element(first, middle, last);
+    median[v] = *middle;
+  }
+  return median;
 }
 
 WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshTopology& topo,
@@ -331,6 +344,33 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
   };
   detail::run_two_parts_in_steps(n >= kMinParallelSteps, zero_outputs, normals, measures);
   return m;
+}
+
+CoefficientScale parse_coefficient_scale(const std::string& name) {
+  if (name == "local") return CoefficientScale::Local;
+  if (name == "paper") return CoefficientScale::Paper;
+  throw InvalidArgument("unknown coefficient scale '" + name + "' (local or paper)");
+}
+
+const char* coefficient_scale_name(CoefficientScale s) { return s == CoefficientScale::Paper ? "paper" : "local"; }
+
+std::vector<Vec3> locally_scaled_coefficients(const TriangleMesh& level, const MeshTopology& topo,
+                                              std::span<const Vec3> coefficients) {
+  if (coefficients.size() != topo.num_edges())
+    throw InvalidArgument(fmt::format("{} coefficients for {} edges", coefficients.size(), topo.num_edges()));
+  std::vector<Vec3> scaled(coefficients.size());
+  std::vector<double> length(coefficients.size());
+  double sum = 0;
+  for (Index e = 0; e < topo.num_edges(); ++e) {
+    length[e] = (level.positions[topo.edges[e][0]] - level.positions[topo.edges[e][1]]).norm();
+    sum += length[e];
+  }
+  const double mean = coefficients.empty() ? 0.0 : sum / static_cast<double>(coefficients.size());
+  for (Index e = 0; e < topo.num_edges(); ++e) {
+    const double ratio = mean > 0 ? mean / std::max(length[e], 1e-3 * mean) : 1.0;
+    scaled[e] = coefficients[e] * (ratio * ratio);
+  }
+  return scaled;
 }
 
 double mean_half_edge_length(const TriangleMesh& mesh) {
@@ -477,8 +517,13 @@ LevelRoughness level_roughness(const SubdivisionHierarchy& h, const TriangleMesh
 
   const double length_scale = options.length_scale > 0 ? options.length_scale : roughness_length_scale(input);
   WaveletEdgeMeasures w;
-  if (need_wavelet)
-    w = wavelet_edge_measures(out.mesh, topo, d.coefficients[j], length_scale, options.stretch, measures);
+  if (need_wavelet) {
+    const bool local = options.scale == CoefficientScale::Local;
+    const std::vector<Vec3> scaled = local ? locally_scaled_coefficients(out.mesh, topo, d.coefficients[j])
+                                           : std::vector<Vec3>();
+    w = wavelet_edge_measures(out.mesh, topo, local ? std::span<const Vec3>(scaled) : d.coefficients[j],
+                              length_scale, options.stretch, measures);
+  }
   CurvatureTensors k;
   if (need_curvature) k = curvature_tensors(out.mesh, topo, options.curvature);
   WaveletDecomposition own_smooth;

@@ -50,6 +50,17 @@ Features feature_rows(const LevelRoughness& r, const std::vector<std::size_t>& c
   }
   return f;
 }
+// The absolute scale as a bounded feature for growing and merging: t = r / (r + bound), 1/2 at the bound, the
+// same on every mesh and level (min-max scaling would let one outlier decide every distance).
+Features absolute_rows(const std::vector<double>& roughness, double bound) {
+  Features f;
+  f.dimension = 1;
+  f.values.resize(roughness.size());
+  for (std::size_t v = 0; v < roughness.size(); ++v)
+    f.values[v] = roughness[v] + bound > 0 ? roughness[v] / (roughness[v] + bound) : 0.0;
+  return f;
+}
+
 }  // namespace
 
 MergeDescriptor parse_merge_descriptor(const std::string& name) {
@@ -153,7 +164,9 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
       topo = std::move(r.topology);
       L.measures = measures;
       L.measure_values = std::move(r.vertex);
-      L.features = feature_rows(r, feature_columns, options.weights);
+      L.features = options.classify == Classification::Absolute
+                       ? absolute_rows(L.measure_values[roughness_column], options.rough_above)
+                       : feature_rows(r, feature_columns, options.weights);
       if (options.merge_descriptor != MergeDescriptor::Roughness)
         L.merge_features = feature_rows(r, merge_columns, merge_weights);
     }
@@ -186,11 +199,23 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
     t0 = std::chrono::steady_clock::now();
     L.merged = merge_regions(L.mesh, topo, L.grown,
                              options.merge_descriptor == MergeDescriptor::Roughness ? L.features : L.merge_features,
-                             options.merge);
+                             options.merge, L.clustering.label);
     L.seconds_merging = seconds_since(t0);
     s.levels.push_back(std::move(L));
   }
   return s;
+}
+
+SegmentOptions paper_segment_options() {
+  SegmentOptions o;
+  o.classify = Classification::KMeans;
+  o.features = {Measure::LogNorm, Measure::AngleHalf};
+  o.kmeans.clusters = 2;
+  o.roughness.scale = CoefficientScale::Paper;
+  o.merge.weigh_by_area = false;
+  o.merge.classes_first = false;
+  o.merge.min_area_fraction = 0;
+  return o;
 }
 
 Classification parse_classification(const std::string& name) {

@@ -444,20 +444,33 @@ Regions grow_regions(const TriangleMesh& mesh, const MeshTopology& topo, std::sp
 }
 
 MergeResult merge_regions(const TriangleMesh& mesh, const MeshTopology& topo, const Regions& input,
-                          const Features& features, const MergeOptions& options) {
+                          const Features& features, const MergeOptions& options, std::span<const int> vertex_cluster) {
+  if (!vertex_cluster.empty() && vertex_cluster.size() != mesh.num_vertices())
+    throw InvalidArgument(fmt::format("merge_regions: {} vertex classes for {} vertices", vertex_cluster.size(),
+                                      mesh.num_vertices()));
   const int n = input.count;
   const int dim = features.dimension;
   std::vector<double> area(n, 0.0), perimeter(n, 0.0);
   std::vector<std::vector<double>> c(n, std::vector<double>(dim, 0.0));
+  std::vector<std::unordered_map<int, double>> class_area(vertex_cluster.empty() ? 0 : n);
   double total_area = 0;
   for (Index f = 0; f < mesh.num_faces(); ++f) {
     const int r = input.face_region[f];
     const double a = face_area(mesh, f);
     area[r] += a;
     total_area += a;
-    for (Index v : mesh.triangles[f])
+    for (Index v : mesh.triangles[f]) {
       for (int k = 0; k < dim; ++k) c[r][k] += a * features.row(v)[k] / 3.0;
+      if (!class_area.empty()) class_area[r][vertex_cluster[v]] += a;
+    }
   }
+  std::vector<int> region_class(n, 0);  // the class of most of each region's corners, by area (ties: the smaller)
+  for (int r = 0; r < static_cast<int>(class_area.size()); ++r) {
+    double most = -1;
+    for (const auto& [k, a] : class_area[r])
+      if (a > most || (a == most && k < region_class[r])) most = a, region_class[r] = k;
+  }
+  const bool by_class = options.classes_first && !class_area.empty();
   for (int r = 0; r < n; ++r)
     for (int k = 0; k < dim; ++k) c[r][k] = area[r] > 0 ? c[r][k] / area[r] : 0.0;
   std::vector<std::unordered_map<int, double>> border(n);
@@ -481,6 +494,7 @@ MergeResult merge_regions(const TriangleMesh& mesh, const MeshTopology& topo, co
   auto dist = [&](int i, int j) {
     double d = distance2(c[i], c[j]) + 1e-10;  // squared: similar regions merge well before dissimilar ones
     d *= std::min(perimeter[i], perimeter[j]) / border[i].at(j);
+    if (options.weigh_by_area && total_area > 0) d *= area[i] * area[j] / ((area[i] + area[j]) * total_area);
     if (!options.small_regions_first && small(i, j)) d *= 1e-5;
     return d;
   };
@@ -495,7 +509,10 @@ MergeResult merge_regions(const TriangleMesh& mesh, const MeshTopology& topo, co
       return tier != o.tier ? tier > o.tier : d != o.d ? d > o.d : (i != o.i ? i > o.i : j > o.j);
     }
   };
-  auto tier_of = [&](int i, int j) { return options.small_regions_first && small(i, j) ? 0 : 1; };
+  auto tier_of = [&](int i, int j) {
+    if (options.small_regions_first && small(i, j)) return 0;
+    return by_class && region_class[i] != region_class[j] ? 2 : 1;
+  };
   std::vector<std::uint32_t> version(n, 0);
   std::vector<bool> alive(n, true);
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
@@ -527,8 +544,8 @@ MergeResult merge_regions(const TriangleMesh& mesh, const MeshTopology& topo, co
     heap.pop();
     if (!alive[top.i] || !alive[top.j] || version[top.i] != top.vi || version[top.j] != top.vj) continue;
     // Small regions merge whatever the count and the threshold; the others until either stops them.
-    if (top.tier == 1 && count <= std::max(options.target_regions, 1)) break;
-    if (top.tier == 1 && threshold >= 0 && top.d > threshold) break;
+    if (top.tier > 0 && count <= std::max(options.target_regions, 1)) break;
+    if (top.tier > 0 && threshold >= 0 && top.d > threshold) break;
     if (top.tier == 0) {
       ++out.small_merges;
       if (count <= std::max(options.target_regions, 1)) ++out.below_target;

@@ -308,8 +308,10 @@ TEST_F(Cli, ACountOfOneIsSingular) {
   EXPECT_NE(r.out.find("  1 level over a base of 1 face: 6 vertices, 4 faces (rugosa info finds 1 level)\n"),
             std::string::npos)
       << r.out;
-  // One feature (log_norm, the default on a remeshing), the same at every vertex: one cluster.
-  EXPECT_NE(r.out.find("  level 0: 1 face, 1 cluster, 1 region\n"), std::string::npos) << r.out;
+  // A flat triangle: nothing rough on the absolute scale, and one region.
+  EXPECT_NE(r.out.find("  level 0: 1 face, 2 clusters (nothing rough: no vertex above --rough-above 0.03), 1 region\n"),
+            std::string::npos)
+      << r.out;
   // A triangle split once: its base level has one face.
   const fs::path split = dir_ / "split.off";
   std::ofstream(split) << "OFF\n6 4 0\n0 0 0\n2 0 0\n0 2 0\n1 0 0\n1 1 0\n0 1 0\n"
@@ -546,7 +548,7 @@ TEST_F(Cli, SegmentKeepsMeasuresAndClassesAndTheReportCarriesThem) {
   const fs::path mesh = dir_ / "sphere.ply";
   ASSERT_EQ(run("example sphere --levels 3 -o \"" + mesh.string() + "\"").code, 0);
   const fs::path out = dir_ / "seg";
-  CliResult r = run("segment \"" + mesh.string() + "\" -o \"" + out.string() + "\" --clusters 3 --snapshots");
+  CliResult r = run("segment \"" + mesh.string() + "\" -o \"" + out.string() + "\" --classify kmeans --clusters 3 --snapshots");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
   const std::vector<std::string> measures = {"log_norm", "angle_half", "norm", "angle_full"};
@@ -697,7 +699,7 @@ TEST_F(Cli, RemeshSizeTargetsOutliersAndReuse) {
   const auto summary = nlohmann::json::parse(slurp(seg / "summary.json"));
   EXPECT_EQ(summary["remesh"]["output"]["faces"], report["output"]["faces"]);
   EXPECT_EQ(summary["remesh"]["levels"], report["levels"]);
-  EXPECT_EQ(summary["parameters"]["features"], nlohmann::json::array({"log_norm"}));  // a remeshing's default
+  EXPECT_EQ(summary["parameters"]["features"], nlohmann::json::array({"normal_roughness"}));  // the absolute scale's
   EXPECT_EQ(run("segment \"" + sphere.string() + "\" --remeshed \"" + out.string() + "\" --remesh -o \"" +
                 (dir_ / "both").string() + "\"").code, 2);
   // A file without levels is no remeshing.

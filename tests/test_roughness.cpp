@@ -514,14 +514,23 @@ TEST(Roughness, NormalRoughnessIsAbsolute) {
       }
     }
   }
-  // By definition on a grid lifted along z at its odd vertices: |d . n| / l.
+  // By definition on a grid lifted along z at its odd vertices: the median over a vertex's edges of |d . n| / l.
   TriangleMesh flat = test::grid(2);
   const MeshTopology t = build_topology(flat);
+  const Index centre = 4;  // (1, 1): six edges, four of length 1 and two diagonals
+  ASSERT_EQ(t.valence(centre), 6u);
   std::vector<Vec3> details(t.num_edges(), Vec3::Zero());
-  details[0] = Vec3(0.3, 0, 0.25);  // tangential part ignored
+  std::vector<double> values;
+  double h = 0;
+  for (Index e : t.edges_of(centre)) {
+    details[e] = Vec3(0.3, 0, h += 0.1);  // tangential part ignored
+    values.push_back(h / (flat.positions[t.edges[e][0]] - flat.positions[t.edges[e][1]]).norm());
+  }
+  std::sort(values.begin(), values.end());
   const std::vector<double> r = normal_roughness(flat, t, details);
-  const double length = (flat.positions[t.edges[0][0]] - flat.positions[t.edges[0][1]]).norm();
-  const Index a = t.edges[0][0];
-  EXPECT_NEAR(r[a], std::sqrt(std::pow(0.25 / length, 2) / t.valence(a)), 1e-15);
+  EXPECT_EQ(r[centre], values[2]);  // the lower of the two middle values
+  // A corner with one lifted edge of its three: the median is 0, one rough edge does not make a rough vertex.
+  ASSERT_EQ(t.valence(0), 3u);
+  EXPECT_EQ(r[0], 0.0);
   EXPECT_THROW(normal_roughness(flat, t, std::vector<Vec3>(3)), InvalidArgument);
 }

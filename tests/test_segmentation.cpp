@@ -347,9 +347,11 @@ TEST(RegionColors, BordersCountTheSharedEdges) {
 }
 
 TEST(Segment, ExamplesSeparateRoughFromSmooth) {
+  for (const SegmentOptions& options : {paper_segment_options(), SegmentOptions{}})
   for (ExampleShape shape : {ExampleShape::Sphere, ExampleShape::Torus, ExampleShape::Patch}) {
+    SCOPED_TRACE(options.classify == Classification::Absolute ? "rugosa's defaults" : "the paper's pipeline");
     const Example ex = make_example(shape, {.levels = 5, .seed = 11});
-    const Segmentation s = segment(ex.mesh, {});
+    const Segmentation s = segment(ex.mesh, options);
     ASSERT_EQ(s.levels.size(), 5u);
     std::vector<double> area(ex.mesh.num_faces());
     double total = 0;
@@ -364,7 +366,11 @@ TEST(Segment, ExamplesSeparateRoughFromSmooth) {
         const int votes = L.clustering.label[t[0]] + L.clustering.label[t[1]] + L.clustering.label[t[2]];
         if ((votes >= 2 ? 1 : 0) == ex.face_truth[s.hierarchy.face_order[f]]) agree += area[s.hierarchy.face_order[f]];
       }
-      EXPECT_GE(agree / total, 0.95) << "shape " << int(shape) << " level " << L.level;
+      // The absolute scale has a fixed bound, so at coarse levels, where one ring of faces is a large share of the
+      // surface, the truth's border costs it more than K-means, which sets its bound between the classes.
+      const bool finest = L.level == static_cast<int>(s.levels.size()) - 1;
+      const double least = options.classify == Classification::KMeans || finest ? 0.95 : 0.85;
+      EXPECT_GE(agree / total, least) << "shape " << int(shape) << " level " << L.level;
       // Each final region lies at least 95% (by area) on one side of the truth, on levels fine enough for the
       // truth's border (drawn on the input) to cut few of their faces.
       if (L.mesh.num_faces() < 1000) continue;
@@ -376,7 +382,7 @@ TEST(Segment, ExamplesSeparateRoughFromSmooth) {
         (ex.face_truth[f] ? p.second : p.first) += area[f];
       }
       for (const auto& [label, p] : sides)
-        EXPECT_GE(std::max(p.first, p.second) / (p.first + p.second), 0.95)
+        EXPECT_GE(std::max(p.first, p.second) / (p.first + p.second), least)
             << "shape " << int(shape) << " level " << L.level << " region " << label;
       for (int l : on_input) EXPECT_GE(l, 0);
       EXPECT_TRUE(regions_connected(L.mesh, L.merged.regions));
@@ -415,9 +421,9 @@ TEST(Segment, DegenerateRequests) {
   EXPECT_THROW(segment(ex.mesh, {.features = {}}), InvalidArgument);
   const Segmentation one = segment(ex.mesh, {.merge = {.target_regions = 1}});
   for (const auto& L : one.levels) EXPECT_EQ(L.merged.regions.count, 1);
-  const Segmentation k1 = segment(ex.mesh, {.kmeans = {.clusters = 1}});
+  const Segmentation k1 = segment(ex.mesh, {.kmeans = {.clusters = 1}, .classify = Classification::KMeans});
   for (const auto& L : k1.levels) EXPECT_EQ(L.clustering.count, 1);
-  const Segmentation many = segment(ex.mesh, {.kmeans = {.clusters = 50}});  // K above what the data holds
+  const Segmentation many = segment(ex.mesh, {.kmeans = {.clusters = 50}, .classify = Classification::KMeans});  // K above what the data holds
   for (const auto& L : many.levels) EXPECT_LE(L.clustering.count, 50);
 }
 
@@ -493,10 +499,12 @@ TEST(Segment, MergeDescriptorChoosesWhatMergingCompares) {
   // K = 4 grows enough regions (up to about a hundred) for the descriptor to matter.
   const KMeansOptions km = {.clusters = 4};
   const MergeOptions merge = {.target_regions = 3};
-  const Segmentation rough = segment(ex.mesh, {.kmeans = km, .merge = merge});
-  const Segmentation curv =
-      segment(ex.mesh, {.kmeans = km, .merge = merge, .merge_descriptor = MergeDescriptor::Curvature});
-  const Segmentation both = segment(ex.mesh, {.kmeans = km, .merge = merge, .merge_descriptor = MergeDescriptor::Both});
+  constexpr Classification kmeans = Classification::KMeans;
+  const Segmentation rough = segment(ex.mesh, {.kmeans = km, .merge = merge, .classify = kmeans});
+  const Segmentation curv = segment(
+      ex.mesh, {.kmeans = km, .merge = merge, .merge_descriptor = MergeDescriptor::Curvature, .classify = kmeans});
+  const Segmentation both =
+      segment(ex.mesh, {.kmeans = km, .merge = merge, .merge_descriptor = MergeDescriptor::Both, .classify = kmeans});
   ASSERT_EQ(rough.levels.size(), curv.levels.size());
   bool some_level_differs = false;
   for (std::size_t l = 0; l < rough.levels.size(); ++l) {
@@ -594,7 +602,7 @@ TEST(Segment, ClusterCountFromTheData) {
   }
   EXPECT_THROW(choose_cluster_count(Features{}, 3), InvalidArgument);
 
-  const SegmentOptions automatic = {.kmeans = {.clusters = 3}, .auto_clusters = true};
+  const SegmentOptions automatic = {.kmeans = {.clusters = 3}, .auto_clusters = true, .classify = Classification::KMeans};
   const Segmentation smooth = segment(make_example(ExampleShape::Torus, {.levels = 4, .roughness = 0}).mesh, automatic);
   for (const LevelSegmentation& L : smooth.levels) {
     if (L.mesh.num_vertices() < 100) continue;  // the torus's 32-vertex base: see Roughness.NormalRoughnessIsAbsolute

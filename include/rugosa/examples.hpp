@@ -48,4 +48,37 @@ struct Example {
 /// \throw InvalidArgument for levels outside 0..10 or negative roughness.
 Example make_example(ExampleShape shape, const ExampleOptions& options = {});
 
+/// Options of roughen().
+struct RoughenOptions {
+  /// Edges on the dense side (position along `dense_axis` above the surface centroid) are split until they are at
+  /// most the input's mean edge length over this; the other side keeps the input's edges. 1: no density change.
+  double refine = 3.0;
+  /// Share of the input's edges split once more at random, anywhere, so that the connectivity is irregular on
+  /// both sides (valences other than the input's).
+  double random_splits = 0.2;
+  /// Noise amplitude along the vertex normals on the rough side (position along `rough_axis` above the centroid),
+  /// in units of the input's mean edge length: one length for the whole mesh, however dense it is locally.
+  double amplitude = 0.5;
+  int dense_axis = 0;  ///< 0, 1, 2: x, y, z
+  int rough_axis = 1;  ///< 0, 1, 2: x, y, z
+  std::uint64_t seed = 1;  ///< seeds the random splits and the noise
+};
+
+/// A mesh with a rough region known by construction.
+struct RoughenedMesh {
+  TriangleMesh mesh;
+  std::vector<std::int32_t> face_truth;    ///< #F: 1 where the face's centre (before the noise) is on the rough side
+  std::vector<std::int32_t> vertex_truth;  ///< #V: 1 for the vertices the noise moved
+  double amplitude = 0;                    ///< the noise amplitude in the mesh's units
+};
+
+/// Retriangulates `smooth` unevenly and roughens one side of it, for tests with a truth on irregular meshes:
+/// edges are split at their midpoints (the surface does not move) until the dense side's are short enough, plus
+/// random splits everywhere, then the vertices on the rough side move along their normals by uniform noise in
+/// [-amplitude, amplitude]. The two sides cut across each other, so the rough region is dense in one part and
+/// sparse in another. Deterministic for a seed on every platform.
+/// 	hrow InvalidArgument for refine < 1, random_splits outside [0, 1], a negative amplitude or an axis outside
+/// 0..2; MeshError for a mesh without faces or without edge length.
+RoughenedMesh roughen(const TriangleMesh& smooth, const RoughenOptions& options = {});
+
 }  // namespace rugosa

@@ -54,6 +54,9 @@ Vec3 surface_centroid(const TriangleMesh& mesh, double* area = nullptr);
 /// Unit normal of face `f` (zero for a degenerate face).
 Vec3 face_normal(const TriangleMesh& mesh, Index f);
 
+/// Area-weighted vertex normals (unit; zero for a vertex in no face).
+std::vector<Vec3> vertex_normals(const TriangleMesh& mesh);
+
 /// The same surface with its vertices and faces in a random order drawn from `seed` (std::mt19937), and each face
 /// starting at a random corner (orientation kept), as remeshers may write it: for checking that results do not
 /// depend on the order. `new_vertex` / `new_face`, when given, receive the new index of every old vertex / face.

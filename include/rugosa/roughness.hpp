@@ -5,7 +5,8 @@
 ///
 /// Wavelet measures live on the edges of M^j (one coefficient gamma_e per edge):
 /// - norm        ||gamma_e|| / l, with l the mean edge length of the input mesh M^J (mean_half_edge_length();
-///               scale-invariant);
+///               scale-invariant); by default (CoefficientScale::Local) gamma_e is first rescaled to the level's
+///               mean edge length, so that the sampling density does not show in the measure;
 /// - log_norm    ln(1 + s ||gamma_e|| / l), s = the stretch factor (default 5, the paper's "x5");
 /// - angle_full  the polar angle between gamma_e and the normal n_e of M^j at the edge (the normalised sum of
 ///               its two face normals), in [0, pi]: outward details near 0, inward near pi;
@@ -58,11 +59,13 @@ WaveletEdgeMeasures wavelet_edge_measures(const TriangleMesh& level, const MeshT
                                           std::span<const Vec3> coefficients, double length_scale,
                                           double stretch = 5.0, std::span<const Measure> only = {});
 
-/// The absolute roughness of level j, per vertex: the root mean square over the vertex's edges e of
-/// |d_e . n_e| / l_e, with d_e the detail of a modified-Butterfly (Zorin) analysis at e (`smooth_details`: how
+/// The absolute roughness of level j, per vertex: the median over the vertex's edges e (the lower middle value for
+/// an even count) of |d_e . n_e| / l_e, with d_e the detail of a modified-Butterfly (Zorin) analysis at e (`smooth_details`: how
 /// far M^{j+1}'s new vertex lies from the smooth surface through M^j, which a smooth surface makes small at any
 /// curvature), n_e the normal of M^j at the edge and l_e the edge's length in M^j. Dimensionless, without any
 /// per-mesh scaling: 0.1 means normal details of a tenth of the local edge length, on any mesh and at any level.
+/// The median, not the mean: a smooth vertex beside a rough region has a few edges whose stencils reach into it,
+/// and they should not make it rough (the rough class would grow by a ring at every level).
 /// \throw InvalidArgument when `smooth_details` does not have one detail per edge.
 std::vector<double> normal_roughness(const TriangleMesh& level, const MeshTopology& topology,
                                      std::span<const Vec3> smooth_details);
@@ -127,9 +130,6 @@ struct SmoothingOptions {
 std::vector<double> smoothing_difference(const TriangleMesh& mesh, const MeshTopology& topology,
                                          const SmoothingOptions& options = {});
 
-/// Area-weighted vertex normals (unit; zero for a vertex in no face).
-std::vector<Vec3> vertex_normals(const TriangleMesh& mesh);
-
 /// Mean length of the faces' edges, each face counting its three (an interior edge counts twice, a boundary
 /// edge once): the mean edge length of a closed mesh, in one pass without adjacency (two threads for large
 /// meshes; the sum in a fixed order, so the same bits on any machine).
@@ -140,8 +140,28 @@ double mean_half_edge_length(const TriangleMesh& mesh);
 /// every edge has zero length: the vertices of each face coincide).
 double roughness_length_scale(const TriangleMesh& mesh);
 
+/// How level_roughness() scales the wavelet coefficients before the norm measures.
+enum class CoefficientScale {
+  /// Each coefficient times (lbar_j / l_e)^2, with l_e its own edge's length in M^j and lbar_j the level's mean
+  /// edge length: on a smooth surface a detail grows as the square of its edge (the sagitta k l^2 / 8), so this
+  /// takes the sampling density out of the measures; on an even mesh it changes nothing.
+  Local,
+  Paper,  ///< the paper's: the coefficients as they are, over the input's mean edge length alone
+};
+
+/// "local" or "paper". \throw InvalidArgument for another name.
+CoefficientScale parse_coefficient_scale(const std::string& name);
+const char* coefficient_scale_name(CoefficientScale s);
+
+/// The coefficients of level j scaled by CoefficientScale::Local: each times (lbar_j / l_e)^2, with l_e clamped
+/// to at least 1e-3 lbar_j (a degenerate edge). Angles do not change (a positive factor).
+/// \throw InvalidArgument when there is not one coefficient per edge.
+std::vector<Vec3> locally_scaled_coefficients(const TriangleMesh& level, const MeshTopology& topology,
+                                              std::span<const Vec3> coefficients);
+
 /// Options of level_roughness().
 struct RoughnessOptions {
+  CoefficientScale scale = CoefficientScale::Local;  ///< of the norm measures (norm, log_norm)
   double stretch = 5.0;       ///< the log_norm stretch factor
   double length_scale = 0.0;  ///< the l of the norm measures; 0: roughness_length_scale(input)
   /// For normal_roughness: a modified-Butterfly (Prediction::Zorin, no update) analysis of the same mesh and

@@ -29,6 +29,7 @@ const char* merge_descriptor_name(MergeDescriptor d);
 enum class Classification {
   KMeans,    ///< K-means on the features, normalised per level (the paper): classes relative to each mesh
   Absolute,  ///< rough where normal_roughness() exceeds SegmentOptions::rough_above: the same scale on every mesh
+             ///< (default)
 };
 
 /// "kmeans" or "absolute". \throw InvalidArgument for another name.
@@ -50,10 +51,12 @@ struct SegmentOptions {
   MergeDescriptor merge_descriptor = MergeDescriptor::Roughness;
   RoughnessOptions roughness;
   std::vector<int> levels;  ///< analysis levels to segment (default: all, 0..J-1)
-  Classification classify = Classification::KMeans;
-  /// With Classification::Absolute: a vertex is rough (class 1) where its normal_roughness is above this, smooth
-  /// (class 0) elsewhere. 0.05: normal details beyond the smooth surface of 5% of the local edge length.
-  double rough_above = 0.05;
+  Classification classify = Classification::Absolute;
+  /// With Classification::Absolute: a vertex is rough (class 1) where its normal_roughness r is above this, smooth
+  /// (class 0) elsewhere, and growing and merging compare t = r / (r + rough_above) instead of the features.
+  /// 0.03: normal details beyond the smooth surface of 3% of the local edge length on most of a vertex's edges
+  /// (chosen on meshes with a known rough region: docs/benchmarks.md, "Roughness against a known truth").
+  double rough_above = 0.03;
   /// Measures kept per level besides the features, for pictures and the report (LevelSegmentation::measures).
   std::vector<Measure> kept_measures = {Measure::Norm, Measure::LogNorm, Measure::AngleHalf, Measure::AngleFull};
 };
@@ -82,6 +85,12 @@ struct Segmentation {
   std::vector<LevelSegmentation> levels;
   double seconds_hierarchy = 0, seconds_analysis = 0;
 };
+
+/// The paper's pipeline (Roudet et al. 2007): K-means with K = 2 on log_norm and angle_half normalised per level,
+/// the coefficients over the input's mean edge length (CoefficientScale::Paper), Lavoue's D_ij without the area
+/// weight or the class order, and no minimum region area. The defaults of SegmentOptions are rugosa's instead:
+/// the absolute scale, local coefficient scaling, Ward-weighted merging by class, regions of at least 0.5%.
+SegmentOptions paper_segment_options();
 
 /// Runs the pipeline. \throw NotSemiRegular when the mesh has no subdivision level; MeshError when it is not
 /// a manifold triangle mesh (the message of validate()) or has no length scale for the measures

@@ -82,6 +82,14 @@ struct MergeOptions {
   /// count and the threshold, so that no speck is left (the result may have fewer regions than asked:
   /// MergeResult::below_target says how many fewer). false: such pairs only get D_ij x 1e-5 (rugosa 0.1).
   bool small_regions_first = true;
+  /// true: D_ij also weighs the pair's areas, x A_i A_j / ((A_i + A_j) A) with A the surface's area (Ward's increase
+  /// of the within-region spread), so that of two equally distinct neighbours the smaller one merges first and a
+  /// region holding half the surface is not swallowed to reach the count. false: the paper's D_ij (Lavoue et al.).
+  bool weigh_by_area = true;
+  /// true (with vertex clusters given to merge_regions()): two regions of different classes (each region's class:
+  /// the cluster of most of its faces' corners, by area) merge only once no two neighbours of one class are left,
+  /// so the count is reached by joining pieces of a class before crossing a class boundary. false: the paper.
+  bool classes_first = true;
 };
 
 /// Two regions that share edges (a < b) and how many edges they share.
@@ -106,11 +114,15 @@ struct MergeResult {
 
 /// Region merging on the region adjacency graph, smallest D_ij first (a priority queue with lazy deletion):
 /// D_ij = (||C_i - C_j||^2 + 1e-10) x min(P_i, P_j) / P_ij, with C the area-weighted mean feature of a region, P
-/// its perimeter, P_ij the common border length. Pairs with a region of area under A_min merge first, each small
-/// region into its neighbour of least D_ij, until none is left. The smaller region merges into the larger. Stops
-/// at target_regions, or when the smallest D_ij exceeds the threshold.
+/// its perimeter, P_ij the common border length (times the area weight of MergeOptions::weigh_by_area). Pairs with a region of area under A_min merge first, each small
+/// region into its neighbour of least D_ij, until none is left; then pairs of one class before pairs of two
+/// (MergeOptions::classes_first). The smaller region merges into the larger, and the result keeps the larger's
+/// class. Stops at target_regions, or when the smallest D_ij exceeds the threshold.
+/// `vertex_cluster` (optional): the vertices' classes, for MergeOptions::classes_first.
+/// \throw InvalidArgument when `vertex_cluster` is neither empty nor one class per vertex.
 MergeResult merge_regions(const TriangleMesh& mesh, const MeshTopology& topology, const Regions& regions,
-                          const Features& features, const MergeOptions& options = {});
+                          const Features& features, const MergeOptions& options = {},
+                          std::span<const int> vertex_cluster = {});
 
 /// Colours for regions from a seeded palette of 20: distinct for up to 20 regions, and adjacent regions always
 /// differ while the palette allows.
