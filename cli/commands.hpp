@@ -26,6 +26,8 @@ void add_overwrite_flag(CLI::App* cmd, bool& overwrite);
 
 /// --triangulate: split polygons into triangles on reading (every command that reads a mesh has it).
 void add_triangulate_flag(CLI::App* cmd, bool& triangulate);
+/// --coefficient-scale local|paper (RoughnessOptions::scale), default local.
+void add_coefficient_scale_option(CLI::App* cmd, std::string& scale);
 
 void add_info_command(CLI::App& app);
 void add_check_command(CLI::App& app);

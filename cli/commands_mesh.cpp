@@ -27,6 +27,14 @@ void add_triangulate_flag(CLI::App* cmd, bool& triangulate) {
                 "simple polygons by ear clipping");
 }
 
+void add_coefficient_scale_option(CLI::App* cmd, std::string& scale) {
+  cmd->add_option("--coefficient-scale", scale,
+                  "local: each wavelet coefficient rescaled to its level's mean edge length before the norm "
+                  "measures, so that triangle size does not show in them; paper: as they are")
+      ->check(CLI::IsMember({"local", "paper"}))
+      ->default_val("local");
+}
+
 void add_overwrite_flag(CLI::App* cmd, bool& overwrite) {
   cmd->add_flag("--overwrite", overwrite,
                 "Write into a non-empty folder that rugosa did not write (its other files are left alone); a folder "

@@ -57,7 +57,7 @@ std::string svg_plot(int level, const std::vector<std::pair<std::string, Histogr
 struct RoughnessSettings {
   std::string mesh, dir, level = "all", color = "log_norm";
   std::vector<std::string> measures;
-  std::string predict = "midpoint", update = "none";
+  std::string predict = "midpoint", update = "none", coefficient_scale = "local";
   double stretch = 5.0, radius = 3.0;
   bool snapshots = false, overwrite = false, triangulate = false;
   std::vector<double> view = kDefaultView;
@@ -105,6 +105,7 @@ void run_roughness(const RoughnessSettings& s) {
     options.smooth_analysis = &smooth;
   }
   options.stretch = s.stretch;
+  options.scale = parse_coefficient_scale(s.coefficient_scale);
   options.curvature.radius = s.radius;
   options.length_scale = length_scale;
 
@@ -114,6 +115,7 @@ void run_roughness(const RoughnessSettings& s) {
     summary["predict"] = s.predict;
     summary["update"] = s.update;
     summary["stretch"] = s.stretch;
+    summary["coefficient_scale"] = s.coefficient_scale;
     summary["curvature_radius_edges"] = s.radius;
     summary["color"] = s.color;
     summary["normalization"] = "per level min-max to [0, 1] of the per-vertex values";
@@ -149,7 +151,10 @@ void run_roughness(const RoughnessSettings& s) {
         const auto [lo, hi] = std::minmax_element(raw.begin(), raw.end());
         double mean = 0;
         for (double x : raw) mean += x;
-        stats[name] = {{"min", *lo}, {"max", *hi}, {"mean", mean / std::max<std::size_t>(raw.size(), 1)}};
+        stats[name] = {{"min", *lo},
+                       {"max", *hi},
+                       {"mean", mean / std::max<std::size_t>(raw.size(), 1)},
+                       {"edge_length_correlation", edge_length_correlation(lr.mesh, lr.topology, raw)}};
       }
       write_mesh(ldir / "roughness.ply", lr.mesh, a);
       if (s.snapshots)
@@ -189,6 +194,7 @@ void add_roughness_command(CLI::App& app) {
       ->default_val("midpoint");
   cmd->add_option("--update", s->update, "Update of the analysis")->check(CLI::IsMember({"none", "mean", "lsq"}))->default_val("none");
   cmd->add_option("--stretch", s->stretch, "Stretch factor of log_norm")->default_val(5.0)->check(CLI::PositiveNumber);
+  add_coefficient_scale_option(cmd, s->coefficient_scale);
   cmd->add_option("--curvature-radius", s->radius, "Curvature ball radius in mean edge lengths (0: 1-ring)")
       ->default_val(3.0)
       ->check(CLI::NonNegativeNumber);

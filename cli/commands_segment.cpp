@@ -375,11 +375,7 @@ void add_segment_command(CLI::App& app) {
                   "K-means on --features, relative to each mesh (the paper)")
       ->check(CLI::IsMember({"kmeans", "absolute"}))
       ->default_val("absolute");
-  cmd->add_option("--coefficient-scale", s->coefficient_scale,
-                  "local: each wavelet coefficient rescaled to its level's mean edge length before the norm "
-                  "measures, so that triangle size does not show in them; paper: as they are")
-      ->check(CLI::IsMember({"local", "paper"}))
-      ->default_val("local");
+  add_coefficient_scale_option(cmd, s->coefficient_scale);
   cmd->add_flag("--paper", s->paper,
                 "The paper's pipeline: --classify kmeans --clusters 2 --features log_norm,angle_half "
                 "--coefficient-scale paper --min-region-area 0, and Lavoue's D_ij for merging (flags given "

@@ -316,7 +316,7 @@ RoughenedMesh roughen(const TriangleMesh& smooth, const RoughenOptions& o) {
       if (pass == 0)
         marked[e] = 0.5 * (noise(o.seed ^ 0x9e3779b9ULL, e) + 1.0) < o.random_splits;
       else
-        marked[e] = ((a + b) / 2)[o.dense_axis] > centre[o.dense_axis] && (a - b).norm() > limit;
+        marked[e] = o.refine > 1 && ((a + b) / 2)[o.dense_axis] > centre[o.dense_axis] && (a - b).norm() > limit;
     }
     if (!split_marked_edges(r.mesh, topo, marked) && pass > 0) break;
   }

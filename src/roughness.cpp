@@ -373,6 +373,33 @@ std::vector<Vec3> locally_scaled_coefficients(const TriangleMesh& level, const M
   return scaled;
 }
 
+double edge_length_correlation(const TriangleMesh& level, const MeshTopology& topo,
+                               std::span<const double> vertex_values) {
+  if (vertex_values.size() != level.num_vertices())
+    throw InvalidArgument(fmt::format("edge_length_correlation: {} values for {} vertices", vertex_values.size(),
+                                      level.num_vertices()));
+  std::vector<double> log_length(level.num_vertices(), 0.0);
+  std::vector<Index> count(level.num_vertices(), 0);
+  for (const auto& [a, b] : topo.edges) {
+    const double l = (level.positions[a] - level.positions[b]).norm();
+    if (!(l > 0)) continue;
+    log_length[a] += std::log(l), log_length[b] += std::log(l);
+    ++count[a], ++count[b];
+  }
+  double n = 0, sx = 0, sy = 0;
+  for (Index v = 0; v < level.num_vertices(); ++v)
+    if (count[v]) log_length[v] /= count[v], sx += log_length[v], sy += vertex_values[v], ++n;
+  if (n < 2) return 0.0;
+  const double mx = sx / n, my = sy / n;
+  double xy = 0, xx = 0, yy = 0;
+  for (Index v = 0; v < level.num_vertices(); ++v)
+    if (count[v]) {
+      const double dx = log_length[v] - mx, dy = vertex_values[v] - my;
+      xy += dx * dy, xx += dx * dx, yy += dy * dy;
+    }
+  return xx > 0 && yy > 0 ? xy / std::sqrt(xx * yy) : 0.0;
+}
+
 double mean_half_edge_length(const TriangleMesh& mesh) {
   // Each half of the faces (one per thread) in four running sums, added at the end in a fixed order: the
   // additions do not wait on one another, and the result does not depend on whether the threads run. The

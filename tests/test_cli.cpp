@@ -639,6 +639,48 @@ TEST_F(Cli, RemeshAndSegmentTheOriginal) {
 
 // The remeshing's size follows --faces; --strict turns a missed target into exit 3 with nothing written; a far
 // outlier is refused by name, or dropped; segment --remeshed reuses an earlier remeshing.
+// Irregular meshes of uneven density with a rough side known by construction (rugosa roughen), through
+// segment --remesh with the defaults: on the original, the faces of the regions classed rough are the rough side,
+// to 95% of the faces, at the finest analysis level; without the noise nothing is rough.
+TEST_F(Cli, RemeshedSegmentationFindsAKnownRoughSide) {
+  for (const char* shape : {"sphere", "patch"}) {
+    SCOPED_TRACE(shape);
+    const fs::path smooth = dir_ / (std::string(shape) + ".off");
+    ASSERT_EQ(run(std::string("example ") + shape + " --levels 3 --roughness 0 -o \"" + smooth.string() + "\"").code, 0);
+    for (const char* amplitude : {"0.5", "0"}) {
+      const fs::path mesh = dir_ / (std::string(shape) + "-" + amplitude + ".off"), out = dir_ / "truth-out";
+      ASSERT_EQ(run("roughen \"" + smooth.string() + "\" --amplitude " + amplitude + " -o \"" + mesh.string() + "\"").code, 0);
+      fs::path truth_file = mesh;
+      const std::vector<std::int32_t> truth = rugosa::read_labels(truth_file.replace_extension(".truth.seg"));
+      CliResult r = run("segment \"" + mesh.string() + "\" --remesh --overwrite -o \"" + out.string() + "\"");
+      ASSERT_EQ(r.code, 0) << r.err;
+      auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+      const int finest_level = summary["levels"].back()["level"];
+      if (summary["parameters"]["color_level"] != finest_level) {  // labels-on-original of the finest level
+        const fs::path again = dir_ / "truth-finest";
+        r = run("segment \"" + mesh.string() + "\" --remeshed \"" + (out / "remeshed.ply").string() +
+                "\" --overwrite --color-level " + std::to_string(finest_level) + " -o \"" + again.string() + "\"");
+        ASSERT_EQ(r.code, 0) << r.err;
+        fs::remove_all(out);
+        fs::rename(again, out);
+        summary = nlohmann::json::parse(slurp(out / "summary.json"));
+      }
+      const auto& finest = summary["levels"].back();
+      if (std::string(amplitude) == "0") {
+        EXPECT_LE(finest["rough_area_fraction"].get<double>(), 0.05);
+        continue;
+      }
+      std::vector<int> rough;
+      for (const auto& region : finest["region_list"]) rough.push_back(region["roughness_class"] == "rough");
+      const std::vector<std::int32_t> labels = rugosa::read_labels(out / "labels-on-original.seg");
+      ASSERT_EQ(labels.size(), truth.size());
+      std::size_t right = 0;
+      for (std::size_t f = 0; f < labels.size(); ++f) right += rough.at(labels[f]) == truth[f];
+      EXPECT_GE(static_cast<double>(right) / labels.size(), 0.95);
+    }
+  }
+}
+
 TEST_F(Cli, RemeshSizeTargetsOutliersAndReuse) {
   const fs::path sphere = dir_ / "sphere.off";
   rugosa::write_mesh(sphere, rugosa::make_example(rugosa::ExampleShape::Sphere, {.levels = 4}).mesh);  // 5,120 faces

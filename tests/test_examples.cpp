@@ -82,3 +82,77 @@ TEST(Examples, RejectsBadOptions) {
   EXPECT_THROW(make_example(ExampleShape::Sphere, {.roughness = -1}), InvalidArgument);
   EXPECT_THROW(parse_example_shape("cube"), InvalidArgument);
 }
+
+// Uneven retriangulation with a known rough side: the surface does not move without noise, the dense side gets
+// its short edges, the connectivity stops being semi-regular, and only the rough side's vertices move, by at most
+// the amplitude, along their normals.
+TEST(Roughen, SplitsWithoutMovingTheSurfaceAndRoughensOneSide) {
+  const Example ex = make_example(ExampleShape::Sphere, {.levels = 2, .roughness = 0});
+  const TriangleMesh& in = ex.mesh;  // 320 faces
+  const MeshTopology t0 = build_topology(in);
+  double mean = 0;
+  for (const auto& e : t0.edges) mean += (in.positions[e[0]] - in.positions[e[1]]).norm();
+  mean /= static_cast<double>(t0.num_edges());
+  const Vec3 centre = surface_centroid(in);
+
+  const RoughenedMesh flat = roughen(in, {.refine = 3, .amplitude = 0, .seed = 7});
+  const ValidationReport report = validate(flat.mesh);
+  EXPECT_TRUE(report.manifold());
+  EXPECT_EQ(report.genus, 0);
+  EXPECT_GT(flat.mesh.num_faces(), 4 * in.num_faces());
+  // Midpoint splits: the area and the old vertices are unchanged, and every new vertex lies on an old edge.
+  double area_in = 0, area_out = 0;
+  for (Index f = 0; f < in.num_faces(); ++f) area_in += face_area(in, f);
+  for (Index f = 0; f < flat.mesh.num_faces(); ++f) area_out += face_area(flat.mesh, f);
+  EXPECT_NEAR(area_out, area_in, 1e-12 * area_in);
+  for (Index v = 0; v < in.num_vertices(); ++v) EXPECT_EQ(flat.mesh.positions[v], in.positions[v]);
+  const MeshTopology t = build_topology(flat.mesh);
+  std::size_t valence6 = 0;
+  for (Index v = 0; v < flat.mesh.num_vertices(); ++v) valence6 += t.valence(v) == 6;
+  EXPECT_LT(valence6, flat.mesh.num_vertices() * 9 / 10);  // irregular: many vertices of another valence
+  for (const auto& e : t.edges) {
+    const Vec3 a = flat.mesh.positions[e[0]], b = flat.mesh.positions[e[1]];
+    if (((a + b) / 2).x() > centre.x() + mean) {
+      EXPECT_LE((a - b).norm(), mean / 3 * (1 + 1e-12));
+    }
+  }
+  // The truth: faces whose centre lies above the centroid along y, vertices there.
+  ASSERT_EQ(flat.face_truth.size(), flat.mesh.num_faces());
+  std::size_t rough_faces = 0;
+  for (Index f = 0; f < flat.mesh.num_faces(); ++f) {
+    EXPECT_EQ(flat.face_truth[f], face_centroid(flat.mesh, f).y() > centre.y() ? 1 : 0);
+    rough_faces += flat.face_truth[f];
+  }
+  EXPECT_GT(rough_faces, 0u);
+  EXPECT_LT(rough_faces, flat.mesh.num_faces());
+
+  const RoughenedMesh rough = roughen(in, {.refine = 3, .amplitude = 0.5, .seed = 7});
+  ASSERT_EQ(rough.mesh.triangles, flat.mesh.triangles);  // the same splits: the noise comes after them
+  EXPECT_DOUBLE_EQ(rough.amplitude, 0.5 * mean);
+  EXPECT_EQ(rough.vertex_truth, flat.vertex_truth);
+  const std::vector<Vec3> normals = vertex_normals(flat.mesh);
+  std::size_t moved = 0;
+  for (Index v = 0; v < rough.mesh.num_vertices(); ++v) {
+    const Vec3 d = rough.mesh.positions[v] - flat.mesh.positions[v];
+    if (!rough.vertex_truth[v]) {
+      EXPECT_EQ(d.norm(), 0.0);
+      continue;
+    }
+    EXPECT_EQ(rough.vertex_truth[v], flat.mesh.positions[v].y() > centre.y() ? 1 : 0);
+    EXPECT_LE(d.norm(), rough.amplitude * (1 + 1e-12));
+    EXPECT_NEAR(d.cross(normals[v]).norm(), 0.0, 1e-12);  // along the normal
+    moved += d.norm() > 0.1 * rough.amplitude;
+  }
+  EXPECT_GT(moved, rough_faces / 4);
+  // Deterministic for a seed, and another seed gives another mesh.
+  EXPECT_EQ(roughen(in, {.refine = 3, .amplitude = 0.5, .seed = 7}).mesh.positions, rough.mesh.positions);
+  EXPECT_NE(roughen(in, {.refine = 3, .amplitude = 0.5, .seed = 8}).mesh.positions, rough.mesh.positions);
+  // No density change, no random splits: the input itself.
+  EXPECT_EQ(roughen(in, {.refine = 1, .random_splits = 0, .amplitude = 0}).mesh.triangles, in.triangles);
+
+  EXPECT_THROW(roughen(in, {.refine = 0.5}), InvalidArgument);
+  EXPECT_THROW(roughen(in, {.random_splits = 2}), InvalidArgument);
+  EXPECT_THROW(roughen(in, {.amplitude = -1}), InvalidArgument);
+  EXPECT_THROW(roughen(in, {.rough_axis = 3}), InvalidArgument);
+  EXPECT_THROW(roughen(TriangleMesh{}, {}), MeshError);
+}

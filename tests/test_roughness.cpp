@@ -45,7 +45,104 @@ TriangleMesh transformed(const TriangleMesh& m, double scale) {
   return out;
 }
 
+double pearson(const std::vector<double>& a, const std::vector<double>& b) {
+  const double n = static_cast<double>(a.size());
+  const double ma = std::accumulate(a.begin(), a.end(), 0.0) / n, mb = std::accumulate(b.begin(), b.end(), 0.0) / n;
+  double ab = 0, aa = 0, bb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    ab += (a[i] - ma) * (b[i] - mb), aa += (a[i] - ma) * (a[i] - ma), bb += (b[i] - mb) * (b[i] - mb);
+  return ab / std::sqrt(aa * bb);
+}
+
+// A smooth, bumpy closed surface whose triangles vary about 10x in edge length across it: an icosphere refined
+// twice, moved by a conformal map of the sphere (stereographic projection, scaling by 4, back), so that the
+// triangles stay well shaped but shrink towards one pole, then `levels` rounds of 1-to-4 subdivision with every
+// new vertex on the sphere, and finally the whole mesh lifted onto r = 1 + 0.1 sin(3x) sin(2y + 1).
+TriangleMesh unevenly_sampled_bumps(int levels) {
+  auto refine = [](const TriangleMesh& c) {
+    const MeshTopology t = build_topology(c);
+    TriangleMesh f;
+    f.triangles = subdivide_1to4(c, t).triangles;
+    f.positions = c.positions;
+    for (const auto& e : t.edges) f.positions.push_back(((c.positions[e[0]] + c.positions[e[1]]) / 2).normalized());
+    return f;
+  };
+  TriangleMesh m = make_example(ExampleShape::Sphere, {.levels = 2, .roughness = 0}).mesh;
+  for (Vec3& p : m.positions) {
+    const double d = 1 - p.z();
+    if (d < 1e-12) continue;  // the pole the projection starts from stays
+    const double x = 4 * p.x() / d, y = 4 * p.y() / d, r2 = x * x + y * y;
+    p = Vec3(2 * x / (1 + r2), 2 * y / (1 + r2), (r2 - 1) / (r2 + 1));
+  }
+  for (int l = 0; l < levels; ++l) m = refine(m);
+  for (Vec3& p : m.positions) p *= 1 + 0.1 * std::sin(3 * p.x()) * std::sin(2 * p.y() + 1);
+  return m;
+}
+
 }  // namespace
+
+// The norm measures by default do not follow triangle size on a smooth surface: each coefficient is rescaled to
+// its level's mean edge length, since a smooth surface's details grow as the square of their edge. The paper's
+// scale follows it closely.
+TEST(Roughness, NormMeasuresDoNotFollowTriangleSizeOnASmoothSurface) {
+  const int J = 3;
+  const TriangleMesh mesh = unevenly_sampled_bumps(J);
+  const SubdivisionHierarchy h = recover_hierarchy(mesh, {.max_levels = J});
+  ASSERT_EQ(h.depth(), J);
+  const WaveletDecomposition d = analyze(h, mesh);
+  for (int j = 0; j < J; ++j) {
+    const LevelRoughness local = level_roughness(h, mesh, d, j, {Measure::Norm, Measure::LogNorm});
+    const LevelRoughness paper =
+        level_roughness(h, mesh, d, j, {Measure::Norm, Measure::LogNorm}, {.scale = CoefficientScale::Paper});
+    std::vector<double> log_length(local.mesh.num_vertices(), 0.0), count(local.mesh.num_vertices(), 0.0);
+    for (const auto& [a, b] : local.topology.edges) {
+      const double l = std::log((local.mesh.positions[a] - local.mesh.positions[b]).norm());
+      log_length[a] += l, log_length[b] += l, ++count[a], ++count[b];
+    }
+    for (std::size_t v = 0; v < log_length.size(); ++v) log_length[v] /= count[v];
+    const auto [lo, hi] = std::minmax_element(log_length.begin(), log_length.end());
+    EXPECT_GE(std::exp(*hi - *lo), 10.0) << "level " << j;  // the sizes do vary 10x
+    for (int m = 0; m < 2; ++m) {
+      EXPECT_LE(std::abs(pearson(log_length, local.vertex[m])), 0.2) << "level " << j << " measure " << m;
+      EXPECT_GE(pearson(log_length, paper.vertex[m]), 0.5) << "level " << j << " measure " << m;
+    }
+  }
+}
+
+TEST(Roughness, EdgeLengthCorrelationOfAffineValuesIsOne) {
+  const TriangleMesh g = test::grid(3);  // corner, side and inner vertices: different mean edge lengths
+  const MeshTopology t = build_topology(g);
+  std::vector<double> log_mean(g.num_vertices(), 0.0), count(g.num_vertices(), 0.0);
+  for (const auto& [a, b] : t.edges) {
+    const double l = std::log((g.positions[a] - g.positions[b]).norm());
+    log_mean[a] += l, log_mean[b] += l, ++count[a], ++count[b];
+  }
+  std::vector<double> up, down;
+  for (Index v = 0; v < g.num_vertices(); ++v)
+    up.push_back(2 * log_mean[v] / count[v] + 1), down.push_back(-0.5 * log_mean[v] / count[v]);
+  EXPECT_NEAR(edge_length_correlation(g, t, up), 1.0, 1e-12);
+  EXPECT_NEAR(edge_length_correlation(g, t, down), -1.0, 1e-12);
+  EXPECT_EQ(edge_length_correlation(g, t, std::vector<double>(g.num_vertices(), 3.0)), 0.0);
+  EXPECT_THROW(edge_length_correlation(g, t, std::vector<double>(2)), InvalidArgument);
+}
+
+TEST(Roughness, LocalScaleRescalesEachCoefficientToTheLevelsMeanEdge) {
+  // A square of two triangles: four sides of length 1 and a diagonal of sqrt 2; mean (4 + sqrt 2) / 5.
+  const TriangleMesh sq = test::square();
+  const MeshTopology t = build_topology(sq);
+  const std::vector<Vec3> c(t.num_edges(), Vec3(0, 0, 1));
+  const std::vector<Vec3> s = locally_scaled_coefficients(sq, t, c);
+  const double mean = (4 + std::sqrt(2.0)) / 5;
+  for (Index e = 0; e < t.num_edges(); ++e) {
+    const double l = (sq.positions[t.edges[e][0]] - sq.positions[t.edges[e][1]]).norm();
+    EXPECT_NEAR(s[e].z(), mean * mean / (l * l), 1e-15);
+    EXPECT_EQ(s[e].x(), 0.0);
+  }
+  EXPECT_THROW(locally_scaled_coefficients(sq, t, std::vector<Vec3>(2)), InvalidArgument);
+  EXPECT_EQ(parse_coefficient_scale("paper"), CoefficientScale::Paper);
+  EXPECT_STREQ(coefficient_scale_name(parse_coefficient_scale("local")), "local");
+  EXPECT_THROW(parse_coefficient_scale("global"), InvalidArgument);
+}
 
 TEST(Roughness, RocAucHelperIsRight) {
   EXPECT_DOUBLE_EQ(roc_auc({0.1, 0.2, 0.8, 0.9}, {0, 0, 1, 1}), 1.0);

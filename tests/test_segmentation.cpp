@@ -617,3 +617,71 @@ TEST(Segment, ClusterCountFromTheData) {
     }
   }
 }
+
+namespace {
+// A 6 x 6 grid cut into three regions by the centres of its faces, with per-vertex features and classes given by
+// position: what merge_regions() is shown below.
+struct ThreeRegions {
+  TriangleMesh mesh = test::grid(6);
+  MeshTopology topology = build_topology(mesh);
+  Regions regions;
+  Features features;
+  std::vector<int> cluster;
+  template <class RegionOf, class VertexValue, class VertexClass>
+  ThreeRegions(RegionOf region_of, VertexValue value, VertexClass class_of) {
+    regions.count = 3;
+    for (Index f = 0; f < mesh.num_faces(); ++f) regions.face_region.push_back(region_of(face_centroid(mesh, f)));
+    features.dimension = 1;
+    for (const Vec3& p : mesh.positions) features.values.push_back(value(p)), cluster.push_back(class_of(p));
+  }
+  // The final region of the face at (x, y).
+  int region_at(const MergeResult& r, double x, double y) const {
+    for (Index f = 0; f < mesh.num_faces(); ++f) {
+      const Vec3 c = face_centroid(mesh, f);
+      if (std::abs(c.x() - x) < 0.5 && std::abs(c.y() - y) < 0.5) return r.regions.face_region[f];
+    }
+    return -1;
+  }
+};
+}  // namespace
+
+// Of two neighbours of one region, the paper merges the one of closer mean, whatever its size; the area weight
+// merges the small one, so that a region of half the surface is not swallowed to reach the count.
+TEST(Merge, TheAreaWeightMergesASmallRegionBeforeALargeOne) {
+  // A: x < 2 (a third of the surface, mean 0.3); B: the rest (mean 1); C: the 2 x 2 block at x in [3, 5], y in
+  // [2, 4] inside B (mean 0).
+  // The features on the closed blocks, so that the means are near those values.
+  auto in_c = [](const Vec3& p) { return p.x() >= 3 && p.x() <= 5 && p.y() >= 2 && p.y() <= 4; };
+  const ThreeRegions t([&](const Vec3& c) { return c.x() < 2 ? 0 : in_c(c) ? 2 : 1; },
+                       [&](const Vec3& p) { return p.x() <= 2 ? 0.3 : in_c(p) ? 0.0 : 1.0; },
+                       [](const Vec3&) { return 0; });
+  const MergeOptions paper = {.target_regions = 2, .min_area_fraction = 0, .weigh_by_area = false};
+  const MergeResult p = merge_regions(t.mesh, t.topology, t.regions, t.features, paper);
+  EXPECT_EQ(p.regions.count, 2);
+  EXPECT_EQ(t.region_at(p, 0.5, 0.5), t.region_at(p, 5.5, 5.5));  // A went into B
+  const MergeResult w = merge_regions(t.mesh, t.topology, t.regions, t.features,
+                                      {.target_regions = 2, .min_area_fraction = 0});
+  EXPECT_EQ(w.regions.count, 2);
+  EXPECT_NE(t.region_at(w, 0.5, 0.5), t.region_at(w, 5.5, 5.5));  // A kept
+  EXPECT_EQ(t.region_at(w, 3.5, 2.5), t.region_at(w, 5.5, 5.5));  // C went into B
+}
+
+// Pieces of one class join before two classes do, even when two classes have closer means.
+TEST(Merge, PiecesOfOneClassJoinFirst) {
+  // A: x < 2 (class 0, mean 0.9); B1: x > 2, y < 3 (class 1, mean 1); B2: x > 2, y > 3 (class 1, mean 0.5).
+  const ThreeRegions t([](const Vec3& c) { return c.x() < 2 ? 0 : c.y() < 3 ? 1 : 2; },
+                       [](const Vec3& p) { return p.x() < 2 ? 0.9 : p.y() < 3 ? 1.0 : 0.5; },
+                       [](const Vec3& p) { return p.x() < 2 ? 0 : 1; });
+  const MergeOptions no_class = {.target_regions = 2, .min_area_fraction = 0, .classes_first = false};
+  const MergeResult plain = merge_regions(t.mesh, t.topology, t.regions, t.features, no_class, t.cluster);
+  EXPECT_EQ(t.region_at(plain, 0.5, 0.5), t.region_at(plain, 5.5, 0.5));  // A and B1: the closest means
+  const MergeResult by_class = merge_regions(t.mesh, t.topology, t.regions, t.features,
+                                             {.target_regions = 2, .min_area_fraction = 0}, t.cluster);
+  EXPECT_EQ(by_class.regions.count, 2);
+  EXPECT_EQ(t.region_at(by_class, 5.5, 0.5), t.region_at(by_class, 5.5, 5.5));  // B1 and B2
+  EXPECT_NE(t.region_at(by_class, 0.5, 0.5), t.region_at(by_class, 5.5, 0.5));
+  // Without classes the order is the features' alone, and a wrong class count is refused.
+  const MergeResult none = merge_regions(t.mesh, t.topology, t.regions, t.features, {.target_regions = 2, .min_area_fraction = 0});
+  EXPECT_EQ(none.regions.face_region, plain.regions.face_region);
+  EXPECT_THROW(merge_regions(t.mesh, t.topology, t.regions, t.features, {}, std::vector<int>(3)), InvalidArgument);
+}

@@ -80,6 +80,13 @@ std::vector<double> edge_to_vertex_mean(const MeshTopology& topology, std::span<
 std::vector<std::vector<double>> edge_to_vertex_means(const MeshTopology& topology,
                                                       std::span<const std::span<const double>> edge_values);
 
+/// How much a per-vertex measure follows the sampling: the Pearson correlation between `vertex_values` and the log
+/// of each vertex's mean edge length, over the vertices with edges; 0 when either has no spread. Near 0 on a smooth
+/// surface for a measure independent of the local triangle size.
+/// \throw InvalidArgument when there is not one value per vertex.
+double edge_length_correlation(const TriangleMesh& level, const MeshTopology& topology,
+                               std::span<const double> vertex_values);
+
 /// Min-max scaling to [0, 1]; all zeros when the values are constant, or nearly: spread over at most 1e-9 of
 /// max(1, |min|, |max|) (the measures are dimensionless), so that a measure that says nothing (the polar angle of
 /// details along the normal, rounding apart) is not stretched into noise.
