@@ -61,6 +61,18 @@ Features absolute_rows(const std::vector<double>& roughness, double bound) {
   return f;
 }
 
+// The columns of a, then those of b, for each vertex.
+Features side_by_side(const Features& a, const Features& b) {
+  Features f;
+  f.dimension = a.dimension + b.dimension;
+  f.values.reserve(a.values.size() + b.values.size());
+  for (Index v = 0; v < a.size(); ++v) {
+    f.values.insert(f.values.end(), a.row(v).begin(), a.row(v).end());
+    f.values.insert(f.values.end(), b.row(v).begin(), b.row(v).end());
+  }
+  return f;
+}
+
 }  // namespace
 
 MergeDescriptor parse_merge_descriptor(const std::string& name) {
@@ -136,7 +148,9 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
   std::vector<std::size_t> feature_columns, merge_columns;
   for (Measure m : options.features) feature_columns.push_back(column(m));
   std::vector<double> merge_weights;
-  if (options.merge_descriptor != MergeDescriptor::Curvature) {
+  const bool by_absolute_scale = options.classify == Classification::Absolute;
+  // With the absolute scale its own feature stands for the roughness (put beside the curvatures below).
+  if (options.merge_descriptor != MergeDescriptor::Curvature && !by_absolute_scale) {
     merge_columns = feature_columns;
     merge_weights = options.weights.empty() ? std::vector<double>(feature_columns.size(), 1.0) : options.weights;
   }
@@ -164,15 +178,17 @@ Segmentation segment(const TriangleMesh& mesh, const SegmentOptions& options) {
       topo = std::move(r.topology);
       L.measures = measures;
       L.measure_values = std::move(r.vertex);
-      L.features = options.classify == Classification::Absolute
-                       ? absolute_rows(L.measure_values[roughness_column], options.rough_above)
-                       : feature_rows(r, feature_columns, options.weights);
-      if (options.merge_descriptor != MergeDescriptor::Roughness)
+      L.features = by_absolute_scale ? absolute_rows(L.measure_values[roughness_column], options.rough_above)
+                            : feature_rows(r, feature_columns, options.weights);
+      if (options.merge_descriptor != MergeDescriptor::Roughness) {
         L.merge_features = feature_rows(r, merge_columns, merge_weights);
+        if (by_absolute_scale && options.merge_descriptor == MergeDescriptor::Both)
+          L.merge_features = side_by_side(L.features, L.merge_features);
+      }
     }
     L.seconds_features = seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
-    if (options.classify == Classification::Absolute) {
+    if (by_absolute_scale) {
       L.clustering = classify_absolute(L.measure_values[roughness_column], L.features, options.rough_above);
     } else {
       KMeansOptions k = options.kmeans;

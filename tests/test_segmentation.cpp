@@ -496,6 +496,13 @@ TEST(Segment, DamagedMeshesSegmentOrFailWithRugosasErrors) {
 
 TEST(Segment, MergeDescriptorChoosesWhatMergingCompares) {
   const Example ex = make_example(ExampleShape::Torus, {.levels = 4, .seed = 3});
+  // With the absolute scale, "both" puts its one feature beside the two curvatures.
+  const Segmentation absolute = segment(ex.mesh, {.merge_descriptor = MergeDescriptor::Both});
+  for (const LevelSegmentation& L : absolute.levels) {
+    ASSERT_EQ(L.features.dimension, 1);
+    ASSERT_EQ(L.merge_features.dimension, 3);
+    for (Index v = 0; v < L.mesh.num_vertices(); ++v) EXPECT_EQ(L.merge_features.row(v)[0], L.features.row(v)[0]);
+  }
   // K = 4 grows enough regions (up to about a hundred) for the descriptor to matter.
   const KMeansOptions km = {.clusters = 4};
   const MergeOptions merge = {.target_regions = 3};

@@ -15,7 +15,8 @@ namespace rugosa {
 
 /// What region merging compares between two regions (the descriptor term of D_ij).
 enum class MergeDescriptor {
-  Roughness,  ///< the K-means roughness features (the paper's announced improvement; default)
+  Roughness,  ///< the classes' features: K-means's, or the absolute scale's t (the paper's announced improvement;
+              ///< default)
   Curvature,  ///< Lavoue et al. 2005: the principal curvatures kmin and kmax, normalised per level
   Both,       ///< the roughness features and the two curvatures side by side
 };

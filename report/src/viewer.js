@@ -236,7 +236,7 @@ class Report {
 
   viewsOf(entry) {
     const views = [{ key: 'regions', title: 'Segmentation (regions)', kind: 'regions' }];
-    if (entry.classes > 0) views.push({ key: 'classes', title: `K-means classes (K = ${entry.classes})`, kind: 'classes' });
+    if (entry.classes > 0) views.push({ key: 'classes', title: this.absolute() ? 'Classes (absolute scale)' : `K-means classes (K = ${entry.classes})`, kind: 'classes' });
     entry.measures.forEach((m, index) => views.push({ key: `measure:${m.name}`, title: `Measure: ${m.name}`, kind: 'measure', index }));
     return views;
   }
@@ -307,10 +307,16 @@ class Report {
       el.innerHTML = `<div><b>${esc(m.name)}</b> per vertex${m.description ? ` · ${esc(m.description)}` : ''}</div><div class="bar" style="background:${gradient()}"></div><div class="ends"><span>min ${fmt(m.min, 4)}</span><span>max ${fmt(m.max, 4)}</span></div>`;
     } else if (view.kind === 'classes') {
       const K = Math.max(2, entry.classes);
-      el.innerHTML = `<div><b>K-means classes</b> (0 = smoothest)</div><div class="swatches">${Array.from({ length: entry.classes }, (_, k) => `<span><span class="swatch" style="background:${css(colorScale(k / (K - 1)))}"></span>class ${k}</span>`).join('')}</div>`;
+      const title = this.absolute() ? `<b>Classes</b> (1 = rough: normal_roughness above ${fmt(this.summary.parameters.rough_above, 3)})` : '<b>K-means classes</b> (0 = smoothest)';
+      el.innerHTML = `<div>${title}</div><div class="swatches">${Array.from({ length: entry.classes }, (_, k) => `<span><span class="swatch" style="background:${css(colorScale(k / (K - 1)))}"></span>class ${k}</span>`).join('')}</div>`;
     } else {
       el.innerHTML = `<div><b>${entry.palette.length} regions</b> · colours as in the region table</div>`;
     }
+  }
+
+  // Classes from the absolute scale (rugosa's default) rather than from K-means (--paper).
+  absolute() {
+    return this.summary.parameters?.classify === 'absolute';
   }
 
   levelSummary(entry) {
@@ -320,10 +326,14 @@ class Report {
   fillRegions(entry) {
     const l = this.levelSummary(entry);
     $('regions-title').textContent = entry.level >= 0 ? `Regions of level ${entry.level}` : `Regions (${entry.key} coloured by level ${entry.colored_by})`;
-    const rows = (l?.region_list || []).map((r) => `<tr><td><span class="swatch" style="background:rgb(${entry.palette[r.label].join(',')})"></span>${r.label}</td><td>${esc(r.roughness_class ?? '')}</td><td class="num">${r.faces.toLocaleString()}</td><td class="num">${fmt(r.area)}</td><td class="num">${fmt(r.mean_roughness)}</td></tr>`);
+    const absolute = this.absolute();
+    const rows = (l?.region_list || []).map((r) => `<tr><td><span class="swatch" style="background:rgb(${entry.palette[r.label].join(',')})"></span>${r.label}</td><td>${esc(r.roughness_class ?? '')}</td><td class="num">${r.faces.toLocaleString()}</td><td class="num">${fmt(r.area)}</td><td class="num">${fmt(absolute ? r.absolute_roughness : r.mean_roughness)}</td></tr>`);
     const feature = (this.summary.parameters?.features || [])[0] || 'the first feature';
-    $('regions').innerHTML = `<thead><tr><th>region</th><th title="The K-means class most of the region's vertices are in">class</th><th class="num">faces</th><th class="num">area</th><th class="num" title="Mean over the region's vertices of ${esc(feature)}, normalised to [0, 1] on this level">mean roughness</th></tr></thead><tbody>${rows.join('')}</tbody>`;
-    $('regions-note').textContent = `Class: the K-means class most of the region's vertices are in (rough or smooth for two classes). Mean roughness: the region's mean of ${feature}, normalised to [0, 1] on this level, so it compares regions of one level, not meshes.`;
+    const roughnessTitle = absolute ? 'Mean normal_roughness of the region: normal details beyond the smooth surface, over the edge length' : `Mean over the region's vertices of ${esc(feature)}, normalised to [0, 1] on this level`;
+    $('regions').innerHTML = `<thead><tr><th>region</th><th title="The class most of the region's vertices are in">class</th><th class="num">faces</th><th class="num">area</th><th class="num" title="${roughnessTitle}">${absolute ? 'absolute roughness' : 'mean roughness'}</th></tr></thead><tbody>${rows.join('')}</tbody>`;
+    $('regions-note').textContent = absolute
+      ? `Class: rough where most of the region's vertices have normal_roughness above ${fmt(this.summary.parameters.rough_above, 3)}. Absolute roughness: the region's mean normal_roughness (normal details beyond the smooth surface, over the edge length), the same scale on every mesh and level.`
+      : `Class: the K-means class most of the region's vertices are in (rough or smooth for two classes). Mean roughness: the region's mean of ${feature}, normalised to [0, 1] on this level, so it compares regions of one level, not meshes.`;
   }
 
   highlightLevel(entry) {
