@@ -132,8 +132,8 @@ void run_segment(const SegmentSettings& s) {
   o.classify = parse_classification(s.classify);
   o.roughness.scale = parse_coefficient_scale(s.coefficient_scale);
   o.rough_above = s.rough_above;
-  // The absolute scale is kept beside the other measures, for the region table, whenever it is the classes' scale.
-  if (o.classify == Classification::Absolute) o.kept_measures.push_back(Measure::NormalRoughness);
+  // The absolute scale is kept beside the other measures, so that every region has its absolute roughness.
+  o.kept_measures.push_back(Measure::NormalRoughness);
   o.merge_descriptor = parse_merge_descriptor(s.merge_descriptor);
   if (s.level != "all") {
     try {

@@ -551,7 +551,7 @@ TEST_F(Cli, SegmentKeepsMeasuresAndClassesAndTheReportCarriesThem) {
   CliResult r = run("segment \"" + mesh.string() + "\" -o \"" + out.string() + "\" --classify kmeans --clusters 3 --snapshots");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
-  const std::vector<std::string> measures = {"log_norm", "angle_half", "norm", "angle_full"};
+  const std::vector<std::string> measures = {"log_norm", "angle_half", "norm", "angle_full", "normal_roughness"};
   std::size_t expected_blob_bytes = 0;
   for (const auto& l : summary["levels"]) {
     const fs::path level = out / ("level" + std::to_string(l["level"].get<int>()));
