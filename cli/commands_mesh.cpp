@@ -229,6 +229,8 @@ void run_roughen(RoughenSettings s) {
     r = roughen(file.mesh, s.options);
   } catch (const MeshError& e) {
     throw MeshError(s.mesh + ": " + e.what());
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(s.mesh + ": " + e.what());
   }
   std::filesystem::path truth = s.output;
   truth.replace_extension(".truth.seg");

@@ -9,6 +9,8 @@
 #include <rugosa/topology.hpp>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
+#include <fmt/format.h>
 #include <cmath>
 #include <numbers>
 
@@ -318,6 +320,10 @@ RoughenedMesh roughen(const TriangleMesh& smooth, const RoughenOptions& o) {
       else
         marked[e] = o.refine > 1 && ((a + b) / 2)[o.dense_axis] > centre[o.dense_axis] && (a - b).norm() > limit;
     }
+    const auto splits = static_cast<std::size_t>(std::count(marked.begin(), marked.end(), 1));
+    if (r.mesh.triangles.size() + 3 * splits > o.max_faces)
+      throw InvalidArgument(fmt::format("roughen: more than {} faces to make (a smaller --refine, or a coarser mesh)",
+                                        o.max_faces));
     if (!split_marked_edges(r.mesh, topo, marked) && pass > 0) break;
   }
 

@@ -155,4 +155,5 @@ TEST(Roughen, SplitsWithoutMovingTheSurfaceAndRoughensOneSide) {
   EXPECT_THROW(roughen(in, {.amplitude = -1}), InvalidArgument);
   EXPECT_THROW(roughen(in, {.rough_axis = 3}), InvalidArgument);
   EXPECT_THROW(roughen(TriangleMesh{}, {}), MeshError);
+  EXPECT_THROW(roughen(in, {.refine = 64, .max_faces = 100'000}), InvalidArgument);  // no unbounded allocation
 }

@@ -62,6 +62,7 @@ struct RoughenOptions {
   int dense_axis = 0;  ///< 0, 1, 2: x, y, z
   int rough_axis = 1;  ///< 0, 1, 2: x, y, z
   std::uint64_t seed = 1;  ///< seeds the random splits and the noise
+  std::size_t max_faces = 50'000'000;  ///< refused beyond this (a split makes at most 3 more faces per edge)
 };
 
 /// A mesh with a rough region known by construction.
