@@ -35,7 +35,7 @@ struct SegmentSettings {
   double min_region_area = MergeOptions{}.min_area_fraction;
   std::string classify = "absolute";
   std::string coefficient_scale = "local";
-  bool paper = false;  // the paper's pipeline: K-means, per-level scaling, Lavoue's D_ij
+  bool paper = false;  // --paper: paper_segment_options()
   double rough_above = SegmentOptions{}.rough_above;
   std::uint64_t seed = 1;
   double threshold = -1;
@@ -446,11 +446,15 @@ void add_segment_command(CLI::App& app) {
       auto unless_given = [&](const char* flag, auto& field, auto value) {
         if (cmd->count(flag) == 0) field = value;
       };
-      unless_given("--classify", s->classify, "kmeans");
-      unless_given("--clusters", s->clusters, "2");
-      unless_given("--coefficient-scale", s->coefficient_scale, "paper");
-      unless_given("--min-region-area", s->min_region_area, 0.0);
-      unless_given("--features", s->features, std::vector<std::string>{"log_norm", "angle_half"});
+      // The settings paper_segment_options() has; the rest of it (merging) is taken in run_segment().
+      const SegmentOptions paper = paper_segment_options();
+      std::vector<std::string> features;
+      for (Measure m : paper.features) features.push_back(measure_name(m));
+      unless_given("--classify", s->classify, std::string(classification_name(paper.classify)));
+      unless_given("--clusters", s->clusters, std::to_string(paper.kmeans.clusters));
+      unless_given("--coefficient-scale", s->coefficient_scale, std::string(coefficient_scale_name(paper.roughness.scale)));
+      unless_given("--min-region-area", s->min_region_area, paper.merge.min_area_fraction);
+      unless_given("--features", s->features, features);
       s->features_given = true;  // the paper's features, on a remeshing too
     }
     run_segment(*s);

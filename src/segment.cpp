@@ -234,6 +234,8 @@ SegmentOptions paper_segment_options() {
   return o;
 }
 
+const char* classification_name(Classification c) { return c == Classification::KMeans ? "kmeans" : "absolute"; }
+
 Classification parse_classification(const std::string& name) {
   if (name == "kmeans") return Classification::KMeans;
   if (name == "absolute") return Classification::Absolute;

@@ -681,6 +681,30 @@ TEST_F(Cli, RemeshedSegmentationFindsAKnownRoughSide) {
   }
 }
 
+// --paper sets the paper's pipeline, and a flag given beside it wins.
+TEST_F(Cli, PaperFlagGivesThePapersPipeline) {
+  const fs::path mesh = dir_ / "sphere.ply", out = dir_ / "paper";
+  ASSERT_EQ(run("example sphere --levels 3 -o \"" + mesh.string() + "\"").code, 0);
+  auto parameters = [&](const std::string& flags) {
+    const CliResult r = run("segment \"" + mesh.string() + "\" --overwrite -o \"" + out.string() + "\" " + flags);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return nlohmann::json::parse(slurp(out / "summary.json"))["parameters"];
+  };
+  const auto defaults = parameters("");
+  EXPECT_EQ(defaults["classify"], "absolute");
+  EXPECT_EQ(defaults["coefficient_scale"], "local");
+  EXPECT_EQ(defaults["paper"], false);
+  const auto paper = parameters("--paper");
+  EXPECT_EQ(paper["classify"], "kmeans");
+  EXPECT_EQ(paper["clusters"], 2);
+  EXPECT_EQ(paper["coefficient_scale"], "paper");
+  EXPECT_EQ(paper["features"], nlohmann::json::array({"log_norm", "angle_half"}));
+  EXPECT_EQ(paper["paper"], true);
+  const auto mixed = parameters("--paper --classify absolute --coefficient-scale local");
+  EXPECT_EQ(mixed["classify"], "absolute");
+  EXPECT_EQ(mixed["coefficient_scale"], "local");
+}
+
 TEST_F(Cli, RemeshSizeTargetsOutliersAndReuse) {
   const fs::path sphere = dir_ / "sphere.off";
   rugosa::write_mesh(sphere, rugosa::make_example(rugosa::ExampleShape::Sphere, {.levels = 4}).mesh);  // 5,120 faces

@@ -35,6 +35,8 @@ enum class Classification {
 
 /// "kmeans" or "absolute". \throw InvalidArgument for another name.
 Classification parse_classification(const std::string& name);
+/// The name parse_classification() reads.
+const char* classification_name(Classification c);
 
 /// Options of segment().
 struct SegmentOptions {
