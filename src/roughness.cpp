@@ -358,18 +358,30 @@ std::vector<Vec3> locally_scaled_coefficients(const TriangleMesh& level, const M
                                               std::span<const Vec3> coefficients) {
   if (coefficients.size() != topo.num_edges())
     throw InvalidArgument(fmt::format("{} coefficients for {} edges", coefficients.size(), topo.num_edges()));
-  std::vector<Vec3> scaled(coefficients.size());
-  std::vector<double> length(coefficients.size());
-  double sum = 0;
-  for (Index e = 0; e < topo.num_edges(); ++e) {
-    length[e] = (level.positions[topo.edges[e][0]] - level.positions[topo.edges[e][1]]).norm();
-    sum += length[e];
-  }
-  const double mean = coefficients.empty() ? 0.0 : sum / static_cast<double>(coefficients.size());
-  for (Index e = 0; e < topo.num_edges(); ++e) {
-    const double ratio = mean > 0 ? mean / std::max(length[e], 1e-3 * mean) : 1.0;
-    scaled[e] = coefficients[e] * (ratio * ratio);
-  }
+  const std::size_t n = coefficients.size();
+  std::vector<Vec3> scaled(n);
+  if (n == 0) return scaled;
+  // Squared lengths first (kept in the output's first component) and each half's sum of lengths, in a fixed
+  // order, so that the mean has the same bits on one thread or two; then the factors.
+  std::array<double, 2> half{};
+  detail::run_two_parts(n >= kMinParallel, [&](int part) {
+    const auto [first, last] = detail::half_of(n, part);
+    double sum = 0;
+    for (std::size_t e = first; e < last; ++e) {
+      const double l2 = (level.positions[topo.edges[e][0]] - level.positions[topo.edges[e][1]]).squaredNorm();
+      scaled[e].x() = l2;
+      sum += std::sqrt(l2);
+    }
+    half[part] = sum;
+  });
+  const double mean = (half[0] + half[1]) / static_cast<double>(n);
+  const double mean2 = mean * mean, floor2 = 1e-6 * mean2;
+  detail::for_two_halves(n, kMinParallel, [&](std::size_t first, std::size_t last) {
+    for (std::size_t e = first; e < last; ++e) {
+      const double factor = mean2 > 0 ? mean2 / std::max(scaled[e].x(), floor2) : 1.0;
+      scaled[e] = coefficients[e] * factor;
+    }
+  });
   return scaled;
 }
 
