@@ -257,10 +257,9 @@ std::vector<double> normal_roughness(const TriangleMesh& level, const MeshTopolo
     const double nn = n.norm();
     edge_value[e] = length > 0 && nn > 0 ? std::abs(smooth_details[e].dot(n / nn)) / length : 0.0;
   }
-  // CSR of each vertex's edge values, then the median of each (the lower middle for an even count).
-  std::vector<Index> offset(level.num_vertices() + 1, 0);
-  for (const auto& [a, b] : topo.edges) ++offset[a + 1], ++offset[b + 1];
-  for (Index v = 0; v < level.num_vertices(); ++v) offset[v + 1] += offset[v];
+  // Each vertex's edge values side by side (the adjacency's offsets, which it has even without its vertex rings),
+  // then the median of each (the lower middle for an even count).
+  const std::vector<Index>& offset = topo.vertex_edge_offsets;
   std::vector<double> values(offset.back());
   std::vector<Index> fill(offset.begin(), offset.end() - 1);
   for (Index e = 0; e < topo.num_edges(); ++e)

@@ -448,11 +448,15 @@ MergeResult merge_regions(const TriangleMesh& mesh, const MeshTopology& topo, co
   if (!vertex_cluster.empty() && vertex_cluster.size() != mesh.num_vertices())
     throw InvalidArgument(fmt::format("merge_regions: {} vertex classes for {} vertices", vertex_cluster.size(),
                                       mesh.num_vertices()));
+  if (std::any_of(vertex_cluster.begin(), vertex_cluster.end(), [](int k) { return k < 0; }))
+    throw InvalidArgument("merge_regions: a vertex class below 0");
   const int n = input.count;
   const int dim = features.dimension;
   std::vector<double> area(n, 0.0), perimeter(n, 0.0);
   std::vector<std::vector<double>> c(n, std::vector<double>(dim, 0.0));
-  std::vector<std::unordered_map<int, double>> class_area(vertex_cluster.empty() ? 0 : n);
+  // Area of each region's corners per class, n x classes.
+  const int classes = vertex_cluster.empty() ? 0 : 1 + *std::max_element(vertex_cluster.begin(), vertex_cluster.end());
+  std::vector<double> class_area(std::size_t(n) * std::max(classes, 0), 0.0);
   double total_area = 0;
   for (Index f = 0; f < mesh.num_faces(); ++f) {
     const int r = input.face_region[f];
@@ -461,16 +465,15 @@ MergeResult merge_regions(const TriangleMesh& mesh, const MeshTopology& topo, co
     total_area += a;
     for (Index v : mesh.triangles[f]) {
       for (int k = 0; k < dim; ++k) c[r][k] += a * features.row(v)[k] / 3.0;
-      if (!class_area.empty()) class_area[r][vertex_cluster[v]] += a;
+      if (classes > 0) class_area[std::size_t(r) * classes + vertex_cluster[v]] += a;
     }
   }
   std::vector<int> region_class(n, 0);  // the class of most of each region's corners, by area (ties: the smaller)
-  for (int r = 0; r < static_cast<int>(class_area.size()); ++r) {
-    double most = -1;
-    for (const auto& [k, a] : class_area[r])
-      if (a > most || (a == most && k < region_class[r])) most = a, region_class[r] = k;
+  for (int r = 0; r < n && classes > 0; ++r) {
+    const auto first = class_area.begin() + std::ptrdiff_t(r) * classes;
+    region_class[r] = static_cast<int>(std::max_element(first, first + classes) - first);
   }
-  const bool by_class = options.classes_first && !class_area.empty();
+  const bool by_class = options.classes_first && classes > 0;
   for (int r = 0; r < n; ++r)
     for (int k = 0; k < dim; ++k) c[r][k] = area[r] > 0 ? c[r][k] / area[r] : 0.0;
   std::vector<std::unordered_map<int, double>> border(n);

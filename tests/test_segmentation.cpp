@@ -691,4 +691,6 @@ TEST(Merge, PiecesOfOneClassJoinFirst) {
   const MergeResult none = merge_regions(t.mesh, t.topology, t.regions, t.features, {.target_regions = 2, .min_area_fraction = 0});
   EXPECT_EQ(none.regions.face_region, plain.regions.face_region);
   EXPECT_THROW(merge_regions(t.mesh, t.topology, t.regions, t.features, {}, std::vector<int>(3)), InvalidArgument);
+  EXPECT_THROW(merge_regions(t.mesh, t.topology, t.regions, t.features, {}, std::vector<int>(t.mesh.num_vertices(), -1)),
+               InvalidArgument);
 }

@@ -118,8 +118,8 @@ struct MergeResult {
 /// region into its neighbour of least D_ij, until none is left; then pairs of one class before pairs of two
 /// (MergeOptions::classes_first). The smaller region merges into the larger, and the result keeps the larger's
 /// class. Stops at target_regions, or when the smallest D_ij exceeds the threshold.
-/// `vertex_cluster` (optional): the vertices' classes, for MergeOptions::classes_first.
-/// \throw InvalidArgument when `vertex_cluster` is neither empty nor one class per vertex.
+/// `vertex_cluster` (optional): the vertices' classes (0, 1, ...), for MergeOptions::classes_first.
+/// \throw InvalidArgument when `vertex_cluster` is neither empty nor one class of 0 or more per vertex.
 MergeResult merge_regions(const TriangleMesh& mesh, const MeshTopology& topology, const Regions& regions,
                           const Features& features, const MergeOptions& options = {},
                           std::span<const int> vertex_cluster = {});
