@@ -59,12 +59,9 @@ double pearson(const std::vector<double>& a, const std::vector<double>& b) {
 // triangles stay well shaped but shrink towards one pole, then `levels` rounds of 1-to-4 subdivision with every
 // new vertex on the sphere, and finally the whole mesh lifted onto r = 1 + 0.1 sin(3x) sin(2y + 1).
 TriangleMesh unevenly_sampled_bumps(int levels) {
-  auto refine = [](const TriangleMesh& c) {
-    const MeshTopology t = build_topology(c);
-    TriangleMesh f;
-    f.triangles = subdivide_1to4(c, t).triangles;
-    f.positions = c.positions;
-    for (const auto& e : t.edges) f.positions.push_back(((c.positions[e[0]] + c.positions[e[1]]) / 2).normalized());
+  auto refine = [](const TriangleMesh& c) {  // midpoint subdivision, the new vertices projected onto the sphere
+    TriangleMesh f = subdivide_midpoint(c);
+    for (Index v = c.num_vertices(); v < f.num_vertices(); ++v) f.positions[v].normalize();
     return f;
   };
   TriangleMesh m = make_example(ExampleShape::Sphere, {.levels = 2, .roughness = 0}).mesh;
